@@ -1,0 +1,40 @@
+"""``lerobot-play <command> [--key=value ...]``: thin dispatch to :mod:`lerobot_play.scripts`.
+
+Each command lives in its own module with a ``main(argv: list[str]) -> None`` that parses LeRobot-style
+``--key=value`` flags (draccus) and calls library code. Modules are imported only when their command runs,
+so ``lerobot-play --help`` is instant.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+# command -> (module, one-line help). Keep sorted.
+COMMANDS: dict[str, tuple[str, str]] = {
+    "demo": ("lerobot_play.scripts.demo", "the small end-to-end CPU demo (the README's main command)"),
+}
+
+
+def _usage() -> str:
+    width = max(len(name) for name in COMMANDS)
+    lines = ["usage: lerobot-play <command> [--key=value ...]", "", "commands:"]
+    lines += [f"  {name:<{width}}  {help_}" for name, (_, help_) in sorted(COMMANDS.items())]
+    lines += ["", "`lerobot-play <command> --help` lists a command's flags."]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> None:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(_usage())
+        return
+    name, rest = argv[0], argv[1:]
+    if name not in COMMANDS:
+        sys.exit(f"lerobot-play: unknown command {name!r}; expected one of {sorted(COMMANDS)}\n\n{_usage()}")
+    module = importlib.import_module(COMMANDS[name][0])
+    module.main(rest)
+
+
+if __name__ == "__main__":
+    main()

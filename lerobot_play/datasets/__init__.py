@@ -1,0 +1,1 @@
+"""Play datasets: the feature schema, episode writing, labelling. Import submodules directly."""

@@ -1,0 +1,151 @@
+"""The one schema of lerobot-play: every observation and action dimension, with its unit and range.
+
+The env (observation and action spaces), the dataset writers, the policies and the tests all import these
+names, so a dimension is defined once. Frames are in the world frame of the Playroom (metres, radians):
+x points from the robot base towards the cabinet, y to the robot's left, z up; the desk top is at
+``DESK_HEIGHT``.
+
+Observation, 19-D, as in the paper:
+- ``observation.state`` (8): end-effector position (3), end-effector orientation as Euler angles (3),
+  the two finger openings (2). The orientation is taken *relative to the home "gripper pointing down"
+  frame*, so the home pose reads (0, 0, 0) and ordinary play stays far from the +-pi wrap.
+- ``observation.environment_state`` (11): block position (3), block Euler angles (3), sliding-door
+  position, drawer position, and the three button displacements.
+
+Action, 8-D float32, applied for one 1/30 s control step: a change of the end-effector target position
+(3), a change of its orientation (3, an axis-angle increment in the world frame), and a change of the two
+finger targets (2). Finite actions outside ``ACTION_LOW``/``ACTION_HIGH`` are clipped to the bounds;
+NaN/inf actions are an error.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FPS = 30
+"""Control rate of the env and the frame rate of every dataset (Hz)."""
+
+DESK_HEIGHT = 0.0
+"""Height of the desk top in the world frame (m)."""
+
+
+@dataclass(frozen=True)
+class Dim:
+    """One named dimension of an observation or action vector."""
+
+    name: str
+    unit: str
+    low: float
+    high: float
+    doc: str
+
+
+def _box(dims: tuple[Dim, ...]) -> tuple[np.ndarray, np.ndarray]:
+    low = np.array([d.low for d in dims], dtype=np.float32)
+    high = np.array([d.high for d in dims], dtype=np.float32)
+    return low, high
+
+
+_PI = float(np.pi)
+
+# Robot proprioception, `observation.state` (env key `agent_pos`).
+STATE_DIMS: tuple[Dim, ...] = (
+    Dim("ee_x", "m", -1.0, 1.5, "end-effector (between the fingertips) position, world x"),
+    Dim("ee_y", "m", -1.0, 1.0, "end-effector position, world y"),
+    Dim("ee_z", "m", -0.2, 1.5, "end-effector position, world z"),
+    Dim("ee_roll", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler x (xyz order)"),
+    Dim("ee_pitch", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler y"),
+    Dim("ee_yaw", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler z"),
+    Dim("finger_left", "m", 0.0, 0.05, "left finger opening from the gripper centre line"),
+    Dim("finger_right", "m", 0.0, 0.05, "right finger opening from the gripper centre line"),
+)
+
+# Objects in the scene, `observation.environment_state` (env key `environment_state`).
+ENV_DIMS: tuple[Dim, ...] = (
+    Dim("block_x", "m", -1.0, 1.5, "block centre, world x"),
+    Dim("block_y", "m", -1.0, 1.0, "block centre, world y"),
+    Dim("block_z", "m", -0.2, 1.5, "block centre, world z"),
+    Dim("block_roll", "rad", -_PI, _PI, "block orientation, Euler x (xyz order)"),
+    Dim("block_pitch", "rad", -_PI, _PI, "block orientation, Euler y"),
+    Dim("block_yaw", "rad", -_PI, _PI, "block orientation, Euler z"),
+    Dim("door", "m", 0.0, 1.0, "sliding-door position along its rail (0 = fully left/closed)"),
+    Dim("drawer", "m", 0.0, 1.0, "drawer opening (0 = closed)"),
+    Dim("button_red", "m", 0.0, 0.05, "red button displacement (0 = up, at rest)"),
+    Dim("button_green", "m", 0.0, 0.05, "green button displacement"),
+    Dim("button_blue", "m", 0.0, 0.05, "blue button displacement"),
+)
+
+ACTION_DIMS: tuple[Dim, ...] = (
+    Dim("d_ee_x", "m/step", -0.02, 0.02, "change of the end-effector target, world x"),
+    Dim("d_ee_y", "m/step", -0.02, 0.02, "change of the end-effector target, world y"),
+    Dim("d_ee_z", "m/step", -0.02, 0.02, "change of the end-effector target, world z"),
+    Dim("d_ee_rx", "rad/step", -0.1, 0.1, "rotation increment of the target about world x"),
+    Dim("d_ee_ry", "rad/step", -0.1, 0.1, "rotation increment of the target about world y"),
+    Dim("d_ee_rz", "rad/step", -0.1, 0.1, "rotation increment of the target about world z"),
+    Dim("d_finger_left", "m/step", -0.005, 0.005, "change of the left finger target opening"),
+    Dim("d_finger_right", "m/step", -0.005, 0.005, "change of the right finger target opening"),
+)
+
+STATE_NAMES: tuple[str, ...] = tuple(d.name for d in STATE_DIMS)
+ENV_NAMES: tuple[str, ...] = tuple(d.name for d in ENV_DIMS)
+ACTION_NAMES: tuple[str, ...] = tuple(d.name for d in ACTION_DIMS)
+FULL_STATE_NAMES: tuple[str, ...] = STATE_NAMES + ENV_NAMES
+"""The 19-D state (robot 8 + environment 11) that Play-BC reads and goals are expressed in."""
+
+STATE_DIM = len(STATE_DIMS)  # 8
+ENV_DIM = len(ENV_DIMS)  # 11
+FULL_STATE_DIM = STATE_DIM + ENV_DIM  # 19
+ACTION_DIM = len(ACTION_DIMS)  # 8
+
+STATE_LOW, STATE_HIGH = _box(STATE_DIMS)
+ENV_LOW, ENV_HIGH = _box(ENV_DIMS)
+ACTION_LOW, ACTION_HIGH = _box(ACTION_DIMS)
+
+# Dataset / policy keys (LeRobot conventions) and the raw env observation keys they come from.
+OBS_STATE = "observation.state"
+OBS_ENV_STATE = "observation.environment_state"
+OBS_GOAL = "observation.goal"
+OBS_IMAGES_PREFIX = "observation.images."
+ACTION = "action"
+ENV_KEY_STATE = "agent_pos"
+ENV_KEY_ENV_STATE = "environment_state"
+ENV_KEY_GOAL = "goal"
+ENV_KEY_PIXELS = "pixels"
+
+# Where an episode came from, stored per frame in the `source` column (see datasets/README in docs).
+SOURCE_KEY = "source"
+SOURCES: tuple[str, ...] = ("human", "cloned", "random")
+
+
+def dataset_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)) -> dict:
+    """LeRobotDataset ``features`` for a play dataset (state, environment state, action, source, cameras).
+
+    Args:
+        camera_names: cameras to store as ``observation.images.<name>`` videos; none by default.
+        image_size: (height, width) of each camera image.
+    """
+    features: dict[str, dict] = {
+        OBS_STATE: {"dtype": "float32", "shape": (STATE_DIM,), "names": list(STATE_NAMES)},
+        OBS_ENV_STATE: {"dtype": "float32", "shape": (ENV_DIM,), "names": list(ENV_NAMES)},
+        ACTION: {"dtype": "float32", "shape": (ACTION_DIM,), "names": list(ACTION_NAMES)},
+        SOURCE_KEY: {"dtype": "string", "shape": (1,), "names": None},
+    }
+    height, width = image_size
+    for cam in camera_names:
+        features[OBS_IMAGES_PREFIX + cam] = {
+            "dtype": "video",
+            "shape": (height, width, 3),
+            "names": ["height", "width", "channels"],
+        }
+    return features
+
+
+def markdown_table() -> str:
+    """Every dimension as a markdown table (used by the README and docs)."""
+    rows = ["| key | index | name | unit | range | meaning |", "|---|---|---|---|---|---|"]
+    for key, dims in ((OBS_STATE, STATE_DIMS), (OBS_ENV_STATE, ENV_DIMS), (ACTION, ACTION_DIMS)):
+        for i, d in enumerate(dims):
+            rows.append(f"| `{key}` | {i} | `{d.name}` | {d.unit} | [{d.low:g}, {d.high:g}] | {d.doc} |")
+    return "\n".join(rows)

@@ -1,0 +1,1 @@
+"""Policies registered with LeRobot (configs only are imported here; modeling modules load lazily)."""

@@ -1,0 +1,1 @@
+"""Simulated robots for ``lerobot-record``."""

@@ -1,0 +1,1 @@
+"""Command implementations behind ``lerobot-play <command>``; each module has ``main(argv)``."""

@@ -1,0 +1,1 @@
+"""Teleoperators (scripted play operator, keyboard) for ``lerobot-record``."""
