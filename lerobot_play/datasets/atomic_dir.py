@@ -1,0 +1,116 @@
+"""Directory-level atomic publishing: hard-link snapshots and an atomic swap of two directories.
+
+The crash-safe writer (:mod:`lerobot_play.datasets.writer`) keeps a *live* LeRobot dataset in a hidden
+sibling directory and, after every completed episode, publishes a consistent copy of it at the
+user-visible path. Publishing must be atomic: a reader (or a crash) must see either the previous
+complete dataset or the new one, never a mix. This module provides the two primitives:
+
+- :func:`snapshot_tree` builds the copy cheaply: files that LeRobot never rewrites once closed (parquet
+  shards, mp4 files) are hard-linked; small files LeRobot rewrites in place (``info.json``,
+  ``stats.json``, ``tasks.parquet``) are copied, so later in-place writes to the live dataset cannot
+  leak into a published snapshot through a shared inode.
+- :func:`swap_into_place` publishes it with one ``renameat2(RENAME_EXCHANGE)`` system call on Linux
+  (atomic: the path always names a complete directory). Where that call is unavailable it falls back
+  to two renames; the short window in between is repaired by :func:`recover_interrupted_swap`.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import errno
+import os
+import shutil
+from pathlib import Path
+
+_AT_FDCWD = -100
+_RENAME_EXCHANGE = 2
+_OLD_SUFFIX = ".old"
+
+_libc = None
+
+
+def _renameat2():
+    global _libc  # lazy, process-wide handle to libc
+    if _libc is None:
+        try:
+            _libc = ctypes.CDLL(None, use_errno=True)
+        except OSError:  # pragma: no cover  (non-POSIX)
+            _libc = False
+    return getattr(_libc, "renameat2", None) if _libc else None
+
+
+def exchange_dirs(a: Path, b: Path) -> bool:
+    """Atomically exchange two existing directories (Linux ``renameat2(RENAME_EXCHANGE)``).
+
+    Returns:
+        True if the exchange happened; False if the platform or filesystem does not support it.
+
+    Raises:
+        OSError: for any other failure (missing path, permissions, ...).
+    """
+    fn = _renameat2()
+    if fn is None:
+        return False
+    if fn(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP):
+        return False
+    raise OSError(err, f"renameat2(RENAME_EXCHANGE) of {a} and {b} failed: {os.strerror(err)}")
+
+
+def swap_into_place(new: Path, target: Path) -> None:
+    """Make ``new`` appear at ``target`` atomically and delete whatever ``target`` held before.
+
+    Args:
+        new: a complete directory on the same filesystem as ``target``.
+        target: the published path; may not exist yet.
+    """
+    if not target.exists():
+        os.rename(new, target)  # atomic: target did not exist
+        return
+    if exchange_dirs(new, target):
+        shutil.rmtree(new)  # `new` now names the previous version
+        return
+    old = target.with_name(target.name + _OLD_SUFFIX)
+    shutil.rmtree(old, ignore_errors=True)
+    os.rename(target, old)  # window: target missing until the next rename (see recover_interrupted_swap)
+    os.rename(new, target)
+    shutil.rmtree(old)
+
+
+def recover_interrupted_swap(target: Path) -> None:
+    """Repair the non-atomic fallback of :func:`swap_into_place` after a crash between its renames."""
+    old = target.with_name(target.name + _OLD_SUFFIX)
+    if old.exists():
+        if target.exists():
+            shutil.rmtree(old)
+        else:
+            os.rename(old, target)
+
+
+def snapshot_tree(src: Path, dst: Path, include: tuple[str, ...], link_under: tuple[str, ...]) -> None:
+    """Copy the top-level entries ``include`` of ``src`` into a new directory ``dst``.
+
+    Args:
+        src: directory to snapshot.
+        dst: destination; must not exist.
+        include: top-level names of ``src`` to take (e.g. ``("meta", "data", "videos")``); missing ones
+            are skipped.
+        link_under: relative directory prefixes whose files are immutable once written; they are
+            hard-linked. Every other file is copied.
+    """
+    dst.mkdir(parents=True)
+    for top in include:
+        top_src = src / top
+        if not top_src.exists():
+            continue
+        for dirpath, _, filenames in os.walk(top_src):
+            rel_dir = Path(dirpath).relative_to(src)
+            (dst / rel_dir).mkdir(parents=True, exist_ok=True)
+            linkable = any(rel_dir.as_posix().startswith(p) for p in link_under)
+            for name in filenames:
+                if linkable:
+                    os.link(Path(dirpath) / name, dst / rel_dir / name)
+                else:
+                    shutil.copy2(Path(dirpath) / name, dst / rel_dir / name)

@@ -1,0 +1,333 @@
+"""Crash-safe, fast episode writer for play datasets (LeRobotDataset v3), used by every producer.
+
+Layout on disk, for ``root=DIR``::
+
+    DIR/                 the published dataset: always a complete, finalized LeRobotDataset
+    .DIR.live/           the dataset being written (LeRobot's own writer works here)
+    .DIR.next/           a snapshot being published (exists for milliseconds)
+    .DIR.lock            flock: one writer per DIR
+
+How an episode is committed (:meth:`PlayDatasetWriter.save_episode`):
+
+1. ``save_episode`` on the live dataset, then its two parquet writers are closed, so every shard has a
+   footer. Each episode therefore gets its own data / episodes-metadata / video file (the file-size
+   limits are lowered in memory while saving, see :func:`_sealed_save`), and a file is never written
+   again once closed.
+2. The live dataset is snapshotted into ``.DIR.next`` (hard links for the immutable shards, copies for
+   ``info.json``, ``stats.json``, ``tasks.parquet``) and swapped into ``DIR`` with one atomic
+   ``renameat2(RENAME_EXCHANGE)`` (:mod:`lerobot_play.datasets.atomic_dir`).
+
+So Ctrl-C or ``kill -9`` at any point leaves ``DIR`` loadable by stock
+``LeRobotDataset(repo_id, root=DIR)`` with every completed episode; only the episode in progress is lost.
+On restart the live copy is rebuilt from ``DIR`` (``resume=True``), or the writer refuses to touch an
+existing dataset (``resume=False``). Power loss is not covered (nothing is fsync'ed).
+
+Per-frame provenance columns (they survive LeRobot's merge tools, unlike sidecar files): ``source``
+(human / cloned / random, from :mod:`features`), ``episode_seed`` (the seed the producer used for the
+episode) and ``producer`` (which operator or policy checkpoint made it).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import logging
+import shutil
+import threading
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from lerobot_play.datasets import features as F
+from lerobot_play.datasets.atomic_dir import recover_interrupted_swap, snapshot_tree, swap_into_place
+
+logger = logging.getLogger(__name__)
+
+EPISODE_SEED_KEY = "episode_seed"
+PRODUCER_KEY = "producer"
+PROVENANCE_FEATURES: dict[str, dict] = {
+    EPISODE_SEED_KEY: {"dtype": "int64", "shape": (1,), "names": None},
+    PRODUCER_KEY: {"dtype": "string", "shape": (1,), "names": None},
+}
+"""Extra per-frame columns every play dataset carries next to ``features.dataset_features()``."""
+
+PLAY_TASK = "play"
+"""The LeRobot task string of every play frame (task labels come later, by hindsight labelling)."""
+
+ROBOT_TYPE = "playroom"
+_PUBLISHED_PARTS = ("meta", "data", "videos")
+# Shards LeRobot never rewrites once their writer is closed (hard-linked into snapshots).
+_IMMUTABLE_PREFIXES = ("data", "videos", "meta/episodes")
+_TINY_FILE_SIZE_MB = 1e-9  # below any real shard: forces one new file per episode while saving
+_embed_lock = threading.Lock()
+
+
+def play_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)) -> dict:
+    """The full feature dict of a play dataset: the shared schema plus :data:`PROVENANCE_FEATURES`."""
+    return {**F.dataset_features(camera_names, image_size), **PROVENANCE_FEATURES}
+
+
+@contextlib.contextmanager
+def _sealed_save(dataset) -> Iterator[None]:
+    """Scope two narrow overrides of LeRobot internals around one ``save_episode`` call.
+
+    - ``embed_images`` (a per-frame ``datasets.map`` that costs ~1 s per 1800 frames) is skipped when the
+      dataset has no ``image``-dtype feature: it only embeds image bytes, and ``video`` features are not
+      stored in parquet, so for our datasets it is an identity. Swapped under a lock, restored after.
+    - The data/video file-size limits are lowered in memory so the episode opens new files (closed
+      shards are then immutable and can be hard-linked); ``info.json`` is rewritten with the real limits.
+    """
+    from lerobot.datasets import dataset_writer
+    from lerobot.datasets.io_utils import write_info
+
+    info = dataset.meta.info
+    limits = (info.data_files_size_in_mb, info.video_files_size_in_mb)
+    has_images = any(ft["dtype"] == "image" for ft in dataset.meta.features.values())
+    with _embed_lock:
+        original_embed = dataset_writer.embed_images
+        if not has_images:
+            dataset_writer.embed_images = lambda ds: ds
+        info.data_files_size_in_mb = info.video_files_size_in_mb = _TINY_FILE_SIZE_MB
+        try:
+            yield
+        finally:
+            dataset_writer.embed_images = original_embed
+            info.data_files_size_in_mb, info.video_files_size_in_mb = limits
+    write_info(info, dataset.meta.root)
+
+
+class PlayDatasetWriter:
+    """Write play episodes to a LeRobotDataset at ``root``, committing each one atomically.
+
+    Args:
+        root: the dataset directory (``--dataset.root`` of stock tools).
+        repo_id: LeRobot repo id label (only a name when ``root`` is given).
+        source: default ``source`` of the episodes (one of ``features.SOURCES``).
+        producer: who makes the data, stored per frame (e.g. ``"play_operator/v1"`` or a checkpoint path).
+        camera_names: cameras stored as ``observation.images.<name>`` videos; none by default.
+        image_size: (height, width) of the camera images.
+        resume: if ``root`` already holds a dataset, append to it (True) or refuse (False).
+        fps: frame rate; must equal ``features.FPS`` unless you know why.
+
+    Raises:
+        FileExistsError: ``root`` exists and ``resume`` is False, or ``root`` is not a dataset.
+        ValueError: bad arguments, or resuming a dataset whose features differ.
+        RuntimeError: another writer holds ``root``.
+    """
+
+    def __init__(
+        self,
+        root: str | Path,
+        repo_id: str = "local/play",
+        *,
+        source: str = "human",
+        producer: str = "unknown",
+        camera_names: tuple[str, ...] = (),
+        image_size: tuple[int, int] = (128, 128),
+        resume: bool = False,
+        fps: int = F.FPS,
+    ) -> None:
+        if source not in F.SOURCES:
+            raise ValueError(f"source={source!r} is not one of {F.SOURCES}")
+        self.root = Path(root).resolve()
+        self.repo_id = repo_id
+        self.source = source
+        self.producer = producer
+        self.fps = fps
+        self.features = play_features(tuple(camera_names), image_size)
+        self.camera_names = tuple(camera_names)
+        self._live = self.root.with_name(f".{self.root.name}.live")
+        self._next = self.root.with_name(f".{self.root.name}.next")
+        self._lock_file = self._acquire_lock()
+        self._episode: dict | None = None
+        self._dataset = None
+        try:
+            self._open(resume)
+        except BaseException:
+            self._release_lock()
+            raise
+
+    # ------------------------------------------------------------------ opening
+    def _acquire_lock(self):
+        self.root.parent.mkdir(parents=True, exist_ok=True)
+        lock_file = open(self.root.with_name(f".{self.root.name}.lock"), "w")  # noqa: SIM115
+        try:
+            fcntl.flock(lock_file, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock_file.close()
+            raise RuntimeError(f"another writer is recording into {self.root}") from None
+        return lock_file
+
+    def _release_lock(self) -> None:
+        if self._lock_file is not None:
+            self._lock_file.close()
+            self._lock_file = None
+
+    def _open(self, resume: bool) -> None:
+        recover_interrupted_swap(self.root)
+        for stale in (self._live, self._next):
+            shutil.rmtree(stale, ignore_errors=True)  # leftovers of an interrupted run
+        if self.root.exists():
+            if not (self.root / "meta" / "info.json").is_file():
+                if any(self.root.iterdir()):
+                    raise FileExistsError(f"root={self.root} exists and is not a LeRobot dataset; refusing")
+                self.root.rmdir()
+            elif not resume:
+                raise FileExistsError(
+                    f"root={self.root} already holds a dataset; pass resume=True (--resume=true) to append "
+                    "to it, or choose a new directory. Nothing was changed."
+                )
+            else:
+                self._resume_live()
+                return
+        self._create_live()
+
+    def _create_live(self) -> None:
+        from lerobot.datasets import LeRobotDataset
+
+        self._dataset = LeRobotDataset.create(
+            self.repo_id,
+            self.fps,
+            self.features,
+            root=self._live,
+            robot_type=ROBOT_TYPE,
+            use_videos=bool(self.camera_names),
+            video_backend="pyav",
+            image_writer_threads=4 if self.camera_names else 0,
+        )
+
+    def _resume_live(self) -> None:
+        from lerobot.datasets import LeRobotDataset
+
+        snapshot_tree(self.root, self._live, _PUBLISHED_PARTS, _IMMUTABLE_PREFIXES)
+        dataset = LeRobotDataset.resume(
+            self.repo_id,
+            root=self._live,
+            video_backend="pyav",
+            image_writer_threads=4 if self.camera_names else 0,
+        )
+        self._dataset = dataset
+        self._check_features(dataset.meta.features, dataset.meta.fps)
+
+    def _check_features(self, stored: dict, fps: int) -> None:
+        if fps != self.fps:
+            raise ValueError(f"cannot resume {self.root}: it was recorded at fps={fps}, expected {self.fps}")
+        for key, ft in self.features.items():
+            old = stored.get(key)
+            if old is None or old["dtype"] != ft["dtype"] or tuple(old["shape"]) != tuple(ft["shape"]):
+                raise ValueError(
+                    f"cannot resume {self.root}: feature {key!r} is {old and (old['dtype'], old['shape'])}, "
+                    f"expected {(ft['dtype'], ft['shape'])}"
+                )
+        extra = set(stored) - set(self.features) - {"timestamp", "frame_index", "episode_index", "index"}
+        if extra - {"task_index"}:
+            raise ValueError(f"cannot resume {self.root}: it has extra features {sorted(extra)}")
+
+    # ------------------------------------------------------------------ writing
+    @property
+    def num_episodes(self) -> int:
+        """Episodes committed so far (including those of a resumed dataset)."""
+        return self._dataset.meta.total_episodes
+
+    @property
+    def num_frames(self) -> int:
+        """Frames committed so far."""
+        return self._dataset.meta.total_frames
+
+    @property
+    def pending_frames(self) -> int:
+        """Frames added to the current, not yet committed episode."""
+        return 0 if self._episode is None else self._episode["frames"]
+
+    def start_episode(self, seed: int, source: str | None = None) -> None:
+        """Begin a new episode; frames added until :meth:`save_episode` belong to it.
+
+        Args:
+            seed: the producer's seed for this episode (stored per frame as ``episode_seed``).
+            source: overrides the writer's default ``source`` for this episode.
+        """
+        source = self.source if source is None else source
+        if source not in F.SOURCES:
+            raise ValueError(f"source={source!r} is not one of {F.SOURCES}")
+        if self.pending_frames:
+            raise RuntimeError("start_episode() called with unsaved frames; save or discard them first")
+        self._episode = {"seed": np.array([int(seed)], dtype=np.int64), "source": source, "frames": 0}
+
+    def add_frame(
+        self,
+        state: np.ndarray,
+        environment_state: np.ndarray,
+        action: np.ndarray,
+        images: dict[str, np.ndarray] | None = None,
+    ) -> None:
+        """Append one 30 Hz frame (the observation and the action taken from it) to the episode."""
+        if self._episode is None:
+            raise RuntimeError("add_frame() before start_episode()")
+        frame = {
+            F.OBS_STATE: _vector(state, F.STATE_DIM, "state"),
+            F.OBS_ENV_STATE: _vector(environment_state, F.ENV_DIM, "environment_state"),
+            F.ACTION: _vector(action, F.ACTION_DIM, "action"),
+            F.SOURCE_KEY: self._episode["source"],
+            EPISODE_SEED_KEY: self._episode["seed"],
+            PRODUCER_KEY: self.producer,
+            "task": PLAY_TASK,
+        }
+        images = images or {}
+        if set(images) != set(self.camera_names):
+            raise ValueError(f"images has cameras {sorted(images)}, expected {sorted(self.camera_names)}")
+        for cam, img in images.items():
+            frame[F.OBS_IMAGES_PREFIX + cam] = img
+        self._dataset.add_frame(frame)
+        self._episode["frames"] += 1
+
+    def discard_episode(self) -> None:
+        """Drop the frames of the current episode (nothing on disk changes)."""
+        if self._dataset.has_pending_frames():
+            self._dataset.clear_episode_buffer()
+        self._episode = None
+
+    def save_episode(self) -> int:
+        """Commit the current episode: after this returns, ``root`` holds it (atomically published).
+
+        Returns:
+            The number of committed episodes.
+        """
+        if not self.pending_frames:
+            raise RuntimeError("save_episode() with no frames; call start_episode() and add_frame() first")
+        with _sealed_save(self._dataset):
+            self._dataset.save_episode()
+        self._dataset.writer.close_writer()  # data shard footer
+        self._dataset.meta._close_writer()  # episodes-metadata shard footer (no public API for it)
+        self._episode = None
+        self._publish()
+        return self.num_episodes
+
+    def _publish(self) -> None:
+        snapshot_tree(self._live, self._next, _PUBLISHED_PARTS, _IMMUTABLE_PREFIXES)
+        swap_into_place(self._next, self.root)
+
+    def close(self) -> None:
+        """Discard an unfinished episode, release the live copy and the lock. ``root`` stays as committed."""
+        if self._dataset is not None:
+            with contextlib.suppress(Exception):
+                self.discard_episode()
+                self._dataset.finalize()
+            self._dataset = None
+            shutil.rmtree(self._live, ignore_errors=True)
+        self._release_lock()
+
+    def __enter__(self) -> PlayDatasetWriter:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _vector(value, dim: int, field: str) -> np.ndarray:
+    arr = np.asarray(value, dtype=np.float32).reshape(-1)
+    if arr.shape != (dim,):
+        raise ValueError(f"{field} has shape {np.shape(value)}, expected ({dim},)")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{field} contains NaN or inf: {arr}")
+    return arr
