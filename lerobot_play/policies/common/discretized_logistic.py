@@ -40,7 +40,12 @@ SELECTION_MODES = ("sample", "mode", "mean")
 
 def bin_centers(num_bins: int, device: torch.device | None = None) -> Tensor:
     """The ``num_bins`` bin centres, equally spaced on ``[-1, 1]`` (both ends included)."""
-    return torch.linspace(-1.0, 1.0, num_bins, device=device)
+    return index_to_value(torch.arange(num_bins, device=device), num_bins)
+
+
+def index_to_value(index: Tensor, num_bins: int, dtype: torch.dtype = torch.float32) -> Tensor:
+    """Centre of bin ``index`` on [-1, 1]."""
+    return index.to(dtype) * (2.0 / (num_bins - 1)) - 1.0
 
 
 def quantize(x: Tensor, num_bins: int) -> Tensor:
@@ -84,12 +89,12 @@ class DiscretizedLogisticMixture:
         """Half the width of an interior bin in normalized units."""
         return 1.0 / (self.num_bins - 1)
 
-    def _component_log_mass(self, bins: Tensor) -> Tensor:
-        """Log-probability of bin indices ``bins`` (..., A, 1 or K) under every component: (..., A, K)."""
-        centre = bins.to(self.means.dtype) * (2.0 * self.half_bin) - 1.0
-        inv_scale = torch.exp(-self.log_scales)
-        upper = (centre + self.half_bin - self.means) * inv_scale  # (..., A, K)
-        lower = (centre - self.half_bin - self.means) * inv_scale  # (..., A, K)
+    def _component_log_mass(self, bins: Tensor, means: Tensor, log_scales: Tensor) -> Tensor:
+        """Log-probability of bin indices ``bins`` under logistics ``(means, log_scales)`` (broadcast)."""
+        centre = index_to_value(bins, self.num_bins, means.dtype)
+        inv_scale = torch.exp(-log_scales)
+        upper = (centre + self.half_bin - means) * inv_scale
+        lower = (centre - self.half_bin - means) * inv_scale
         interior = log_sigmoid_diff(upper, lower)
         first = -F.softplus(-upper)  # log CDF(upper): bin 0 takes the lower tail
         last = -F.softplus(lower)  # log (1 - CDF(lower)): the last bin takes the upper tail
@@ -105,7 +110,7 @@ class DiscretizedLogisticMixture:
         Returns:
             (..., A) log-probability of each dimension's bin (sum over A for the joint).
         """
-        comp = self._component_log_mass(bins.unsqueeze(-1))  # (..., A, K)
+        comp = self._component_log_mass(bins.unsqueeze(-1), self.means, self.log_scales)  # (..., A, K)
         return torch.logsumexp(comp + torch.log_softmax(self.logits, dim=-1), dim=-1)  # (..., A)
 
     def log_prob(self, x: Tensor) -> Tensor:
@@ -114,15 +119,16 @@ class DiscretizedLogisticMixture:
 
     def bin_log_probs(self) -> Tensor:
         """Log-probability of every bin: (..., A, num_bins); ``exp`` sums to one over the last axis."""
-        bins = torch.arange(self.num_bins, device=self.means.device)
-        comp = self._component_log_mass(bins.view(*([1] * self.means.dim()), -1, 1))  # (..., A, N, K)
+        bins = torch.arange(self.num_bins, device=self.means.device).unsqueeze(-1)  # (N, 1)
+        means, log_scales = self.means.unsqueeze(-2), self.log_scales.unsqueeze(-2)  # (..., A, 1, K)
+        comp = self._component_log_mass(bins, means, log_scales)  # (..., A, N, K)
         weights = torch.log_softmax(self.logits, dim=-1).unsqueeze(-2)  # (..., A, 1, K)
         return torch.logsumexp(comp + weights, dim=-1)  # (..., A, N)
 
     def mode(self) -> Tensor:
         """Centre of the most probable bin of each dimension: (..., A)."""
         index = self.bin_log_probs().argmax(dim=-1)  # (..., A)
-        return index.to(self.means.dtype) * (2.0 * self.half_bin) - 1.0
+        return index_to_value(index, self.num_bins, self.means.dtype)
 
     def mean(self) -> Tensor:
         """Exact mean of the discretized mixture (probability-weighted bin centres): (..., A)."""
@@ -148,8 +154,7 @@ class DiscretizedLogisticMixture:
         u = torch.rand(mean.shape, generator=generator, device=mean.device, dtype=mean.dtype)
         u = u.clamp(_UNIFORM_EPS, 1.0 - _UNIFORM_EPS)
         continuous = mean + scale * (torch.log(u) - torch.log1p(-u))  # logistic inverse CDF
-        index = quantize(continuous, self.num_bins)
-        return index.to(mean.dtype) * (2.0 * self.half_bin) - 1.0
+        return index_to_value(quantize(continuous, self.num_bins), self.num_bins, mean.dtype)
 
     def select(self, mode: str, temperature: float = 1.0, generator: torch.Generator | None = None) -> Tensor:
         """An action (..., A) chosen by ``mode`` (one of :data:`SELECTION_MODES`)."""

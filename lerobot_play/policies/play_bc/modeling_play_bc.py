@@ -124,16 +124,17 @@ class PlayBCPolicy(PreTrainedPolicy):
         """
         inputs, actions, is_pad = self._training_windows(batch)  # (B, T, D), (B, T, A), (B, T)
         dist = self.model(inputs)  # over (B, T, A)
-        nll = -dist.log_prob(actions).sum(dim=-1)  # (B, T)
-        valid = (~is_pad).to(nll.dtype)  # (B, T)
-        steps = valid.sum()
-        loss = (nll * valid).sum() / steps.clamp_min(1.0)
+        valid = ~is_pad  # (B, T)
+        nll = torch.where(valid, -dist.log_prob(actions).sum(dim=-1), 0.0)  # (B, T), padding -> 0
+        steps_per_window = valid.sum(dim=1).to(nll.dtype)  # (B,)
+        steps = steps_per_window.sum()
+        loss = nll.sum() / steps.clamp_min(1.0)
         info = {
             "nll_per_dim": loss.item() / actions.shape[-1],
             "window_len": steps.item() / actions.shape[0],
         }
         if reduction == "none":
-            return (nll * valid).sum(dim=1) / valid.sum(dim=1).clamp_min(1.0), info
+            return nll.sum(dim=1) / steps_per_window.clamp_min(1.0), info
         if reduction != "mean":
             raise ValueError(f"reduction must be 'mean' or 'none', got {reduction!r}")
         return loss, info
