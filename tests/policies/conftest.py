@@ -35,11 +35,13 @@ def write_play_dataset(root: Path, episode_lengths=EPISODE_LENGTHS, seed: int = 
     features = features or dataset_features()
     ds = LeRobotDataset.create("local/policy_test", FPS, features, root=root, use_videos=False)
     frame = 0
+    state_dim = features[OBS_STATE]["shape"][0] if OBS_STATE in features else STATE_DIM
+    env_dim = features[OBS_ENV_STATE]["shape"][0] if OBS_ENV_STATE in features else ENV_DIM
     for episode, length in enumerate(episode_lengths):
-        walk = np.cumsum(rng.normal(0.0, 0.05, (length, STATE_DIM + ENV_DIM)), axis=0)
+        walk = np.cumsum(rng.normal(0.0, 0.05, (length, state_dim + env_dim)), axis=0)
         for t in range(length):
-            state = walk[t, :STATE_DIM].astype(np.float32)
-            env = walk[t, STATE_DIM:].astype(np.float32)
+            state = walk[t, :state_dim].astype(np.float32)
+            env = walk[t, state_dim:].astype(np.float32)
             state[0], env[0] = frame, episode
             action = np.tanh(np.sin(3.0 * walk[t, 1 : 1 + ACTION_DIM] + t / 7.0)).astype(np.float32)
             values = {OBS_STATE: state, OBS_ENV_STATE: env, ACTION: action}

@@ -1,0 +1,203 @@
+"""Configuration shared by the goal-conditioned play policies (LMP and GCBC); not a registered type.
+
+``LMPConfig`` (type ``lmp``) and ``GCBCConfig`` (type ``gcbc``) subclass :class:`GoalConditionedConfig`
+and add only their own fields: GCBC is LMP's decoder without a latent plan, so the two share the
+decoder, the goal, the training windows, acting and the optimizer preset. Every field is a
+``--policy.<field>=...`` flag of ``lerobot-train``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from lerobot.configs import FeatureType, NormalizationMode, PreTrainedConfig
+from lerobot.optim import AdamConfig
+
+from lerobot_play.datasets.features import ACTION, OBS_ENV_STATE, OBS_STATE
+from lerobot_play.policies.common.discretized_logistic import SELECTION_MODES
+from lerobot_play.policies.common.goals import GOAL_SPACES, STATE_KEYS, goal_dim
+from lerobot_play.policies.common.recurrent import RNN_TYPES
+
+DTYPES = ("float32", "bfloat16", "float16")
+"""Training precisions ``lerobot-train`` can set up through Accelerate."""
+
+
+def _default_normalization() -> dict[str, NormalizationMode]:
+    return {
+        "STATE": NormalizationMode.MEAN_STD,
+        "ENV": NormalizationMode.MEAN_STD,
+        # The action head's bins span [-1, 1] = [min, max] of the dataset's actions: keep MIN_MAX.
+        "ACTION": NormalizationMode.MIN_MAX,
+    }
+
+
+@dataclass
+class GoalConditionedConfig(PreTrainedConfig):
+    """Fields of a goal-conditioned recurrent play policy pi(a_t | s_t, s_g[, z]).
+
+    Args:
+        normalization_mapping: normalization per feature type; ``ACTION`` must stay ``MIN_MAX`` (the
+            action bins span each dimension's dataset ``[min, max]``). The goal uses the state's stats.
+        goal_space: ``"full"`` (19-D goal: robot 8 + environment 11, LfP) or ``"env"`` (the 11
+            environment dims only, the arm pose is left free).
+        rnn_type: decoder cell, ``"lstm"`` (paper) or ``"gru"``.
+        decoder_num_layers: stacked decoder layers (paper-size: 2).
+        decoder_hidden_size: units per decoder layer (paper-size: 2048; CPU-size: 256).
+        num_mixture_components: logistic components per action dimension (paper: 10).
+        num_action_bins: bins per action dimension (paper: 256).
+        log_scale_min: lower clamp on each component's log-scale (PixelCNN++: -7).
+        input_clip: normalized state and goal inputs are clipped to ``[-input_clip, input_clip]``.
+        window_min_length: shortest training window in steps (Play-BC: 32; MCIL: 16).
+        window_max_length: longest training window in steps (Play-BC: 64; MCIL: 32). A window that would
+            run past its episode's end is cut there; its goal is its last real step.
+        drop_n_last_frames: frames at the end of each episode that never start a window. The default
+            ``window_min_length - 1`` (31) makes every window hold at least ``window_min_length`` real
+            steps; set 0 to start windows everywhere (then short end-of-episode windows occur).
+        replan_every: acting: every this many ``select_action`` calls the policy re-plans (LMP: a new z
+            from the prior given the current state and goal) and restarts its decoder state, as every
+            training window starts from a zero state (paper: 32 steps, ~1 Hz at 30 Hz).
+        action_selection: ``"sample"`` (default), ``"mode"`` or ``"mean"`` of the action mixture.
+        temperature: action sampling temperature (> 0).
+        dtype: training precision read by ``lerobot-train``: ``"float32"`` or ``"bfloat16"`` autocast.
+        optimizer_lr: Adam learning rate (LfP: 2e-4).
+        optimizer_betas: Adam betas.
+        optimizer_weight_decay: Adam weight decay.
+        optimizer_grad_clip_norm: gradient-norm clip applied by ``lerobot-train``.
+    """
+
+    n_obs_steps: int = 1
+    normalization_mapping: dict[str, NormalizationMode] = field(default_factory=_default_normalization)
+
+    # Goal.
+    goal_space: str = "full"
+
+    # Decoder pi(a_t | s_t, s_g[, z]).
+    rnn_type: str = "lstm"
+    decoder_num_layers: int = 2
+    decoder_hidden_size: int = 2048
+    num_mixture_components: int = 10
+    num_action_bins: int = 256
+    log_scale_min: float = -7.0
+    input_clip: float = 10.0
+
+    # Training windows (hindsight relabelled).
+    window_min_length: int = 32
+    window_max_length: int = 64
+    drop_n_last_frames: int = 31
+
+    # Acting.
+    replan_every: int = 32
+    action_selection: str = "sample"
+    temperature: float = 1.0
+
+    dtype: str = "float32"
+
+    optimizer_lr: float = 2e-4
+    optimizer_betas: tuple[float, float] = (0.9, 0.999)
+    optimizer_weight_decay: float = 0.0
+    optimizer_grad_clip_norm: float = 10.0
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        self._check_choice("goal_space", self.goal_space, GOAL_SPACES)
+        self._check_choice("rnn_type", self.rnn_type, RNN_TYPES)
+        self._check_choice("action_selection", self.action_selection, SELECTION_MODES)
+        self._check_choice("dtype", self.dtype, DTYPES)
+        positive_ints = (
+            "decoder_num_layers",
+            "decoder_hidden_size",
+            "num_mixture_components",
+            "window_min_length",
+            "replan_every",
+        )
+        for name in positive_ints:
+            self._check(name, getattr(self, name) >= 1, ">= 1")
+        self._check("num_action_bins", self.num_action_bins >= 2, ">= 2")
+        self._check(
+            "window_max_length",
+            self.window_max_length >= self.window_min_length,
+            f">= window_min_length ({self.window_min_length})",
+        )
+        for name in ("temperature", "optimizer_lr", "input_clip"):
+            self._check(name, getattr(self, name) > 0, "> 0")
+        self._check("drop_n_last_frames", self.drop_n_last_frames >= 0, ">= 0")
+        action_mode = self.normalization_mapping.get("ACTION")
+        if action_mode is not NormalizationMode.MIN_MAX:
+            raise ValueError(
+                f"{type(self).__name__}.normalization_mapping['ACTION'] must be MIN_MAX (the action bins span "
+                f"the dataset's [min, max]), got {action_mode}"
+            )
+
+    def _check(self, name: str, ok: bool, expected: str) -> None:
+        if not ok:
+            raise ValueError(f"{type(self).__name__}.{name} must be {expected}, got {getattr(self, name)!r}")
+
+    def _check_choice(self, name: str, value: str, choices: tuple[str, ...]) -> None:
+        if value not in choices:
+            raise ValueError(f"{type(self).__name__}.{name} must be one of {choices}, got {value!r}")
+
+    # Dataset contract: single frames; windows and goals are cut from RAM by the policy.
+    @property
+    def observation_delta_indices(self) -> None:
+        return None
+
+    @property
+    def action_delta_indices(self) -> None:
+        return None
+
+    @property
+    def reward_delta_indices(self) -> None:
+        return None
+
+    def get_optimizer_preset(self) -> AdamConfig:
+        return AdamConfig(
+            lr=self.optimizer_lr,
+            betas=self.optimizer_betas,
+            weight_decay=self.optimizer_weight_decay,
+            grad_clip_norm=self.optimizer_grad_clip_norm,
+        )
+
+    def get_scheduler_preset(self) -> None:
+        """Constant learning rate, as in LfP."""
+        return None
+
+    def validate_features(self) -> None:
+        """Check that the robot state, the environment state and the action are among the features.
+
+        Raises:
+            ValueError: naming the missing or mistyped feature.
+        """
+        expected = {OBS_STATE: FeatureType.STATE, OBS_ENV_STATE: FeatureType.ENV}
+        for key, ftype in expected.items():
+            feature = self.input_features.get(key)
+            if feature is None:
+                raise ValueError(
+                    f"{type(self).__name__} needs input feature {key!r} ({ftype.value}); the dataset/env "
+                    f"provides {sorted(self.input_features)}"
+                )
+            if len(feature.shape) != 1:
+                raise ValueError(f"input feature {key!r} must be a vector, got shape {tuple(feature.shape)}")
+        action = self.output_features.get(ACTION)
+        if action is None or len(action.shape) != 1:
+            got = None if action is None else tuple(action.shape)
+            raise ValueError(f"{type(self).__name__} needs a vector output feature {ACTION!r}; got {got}")
+
+    @property
+    def state_dims(self) -> dict[str, int]:
+        """Width of each state input (robot, environment), from the input features."""
+        return {key: int(self.input_features[key].shape[0]) for key in STATE_KEYS}
+
+    @property
+    def state_dim(self) -> int:
+        """Width of the concatenated state input (19)."""
+        return sum(self.state_dims.values())
+
+    @property
+    def goal_dim(self) -> int:
+        """Width of the goal input (19 or 11)."""
+        return goal_dim(self.goal_space)
+
+    @property
+    def action_dim(self) -> int:
+        """Width of the action, from the output features."""
+        return int(self.output_features[ACTION].shape[0])

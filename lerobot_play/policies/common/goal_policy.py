@@ -1,0 +1,239 @@
+"""Building blocks shared by the LMP and GCBC policies: goal-relabelled training windows, inputs, decoder.
+
+- :class:`GoalWindowSource`: the RAM :class:`~lerobot_play.policies.common.windows.FrameTable` of the
+  training set (normalized once with the stock normalizer and the dataset stats) turned into
+  hindsight-relabelled :class:`TrainingWindows`: a random 32-64-step window starting at each sampled
+  frame, and the state at its last *real* step as its goal.
+- :func:`state_input` / :func:`goal_input`: the (B[, T], 19) state and (B, G) goal tensors of a batch,
+  with shape checks that name the key.
+- :class:`GoalConditionedDecoder`: pi(a_t | s_t, s_g[, z]), a recurrent core (shared with Play-BC) over
+  ``[s_t, s_g, z]`` and the shared mixture-of-discretized-logistics head. GCBC is this decoder with
+  ``latent_dim = 0``.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import Any
+
+import torch
+from lerobot.processor import NormalizerProcessorStep
+from lerobot.processor.converters import batch_to_transition, transition_to_batch
+from torch import Tensor, nn
+
+from lerobot_play.datasets.features import ACTION, OBS_GOAL
+from lerobot_play.policies.common.discretized_logistic import (
+    DiscretizedLogisticHead,
+    DiscretizedLogisticMixture,
+)
+from lerobot_play.policies.common.goal_config import GoalConditionedConfig
+from lerobot_play.policies.common.goals import hindsight_goal, last_real_step, select_goal_dims
+from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
+from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY, FrameTable
+
+logger = logging.getLogger(__name__)
+
+TABLE_CHECK_ATOL = 1e-4
+"""Largest allowed gap (normalized units) between the RAM table and the trainer's batch for one frame."""
+
+
+@dataclass
+class TrainingWindows:
+    """Hindsight-relabelled training windows (all normalized).
+
+    Attributes:
+        states: (B, T, 19) states; padded slots repeat the last real step.
+        actions: (B, T, A) actions.
+        goal: (B, G) the state (goal-space dims) at each window's last real step.
+        is_pad: (B, T) bool, True on padded slots (never in the loss).
+    """
+
+    states: Tensor
+    actions: Tensor
+    goal: Tensor
+    is_pad: Tensor
+
+    @property
+    def lengths(self) -> Tensor:
+        """(B,) number of real steps of each window."""
+        return (~self.is_pad).sum(dim=1)
+
+
+def state_input(config: GoalConditionedConfig, batch: dict[str, Tensor], window: bool) -> Tensor:
+    """Concatenate the two state inputs into (B, 19) or, with ``window``, (B, T, 19); clipped."""
+    ndim = 3 if window else 2
+    parts = []
+    for key, width in config.state_dims.items():
+        if key not in batch:
+            raise KeyError(f"{config.type} needs {key!r} in the batch; got keys {sorted(batch)}")
+        value = batch[key]
+        if value.dim() != ndim or value.shape[-1] != width:
+            expected = f"(B, T, {width})" if window else f"(B, {width})"
+            raise ValueError(f"{key!r} has shape {tuple(value.shape)}; expected {expected} for {config.type}")
+        parts.append(value)
+    x = torch.cat(parts, dim=-1).float()  # (B, [T,] 19)
+    return x.clamp(-config.input_clip, config.input_clip)
+
+
+def goal_input(config: GoalConditionedConfig, batch: dict[str, Tensor]) -> Tensor:
+    """The normalized eval-time goal (B, G) from ``observation.goal`` (B, 19), clipped.
+
+    Raises:
+        KeyError: when the batch has no goal (the env must expose the obs key ``goal``).
+        ValueError: when the goal is not (B, 19).
+    """
+    if OBS_GOAL not in batch:
+        raise KeyError(
+            f"{config.type} acts towards a goal: the batch needs {OBS_GOAL!r} (B, {config.state_dim}), which "
+            f"lerobot-eval builds from the env observation key 'goal'; got keys {sorted(batch)}"
+        )
+    goal = batch[OBS_GOAL]
+    if goal.dim() != 2 or goal.shape[-1] != config.state_dim:
+        raise ValueError(f"{OBS_GOAL!r} has shape {tuple(goal.shape)}; expected (B, {config.state_dim})")
+    goal = select_goal_dims(goal.float(), config.goal_space)  # (B, G)
+    return goal.clamp(-config.input_clip, config.input_clip)
+
+
+def windows_from_batch(config: GoalConditionedConfig, batch: dict[str, Tensor]) -> TrainingWindows:
+    """Relabel a batch that already holds (B, T, D) windows (optional ``action_is_pad`` (B, T))."""
+    actions = batch[ACTION]  # (B, T, A)
+    is_pad = batch.get(PAD_MASK_KEY)
+    if is_pad is None:
+        is_pad = torch.zeros(actions.shape[:2], dtype=torch.bool, device=actions.device)
+    is_pad = is_pad.to(actions.device, torch.bool)
+    states = state_input(config, batch, window=True)  # (B, T, 19)
+    goal = select_goal_dims(last_real_step(states, is_pad), config.goal_space)  # (B, G)
+    return TrainingWindows(states=states, actions=actions.float(), goal=goal, is_pad=is_pad)
+
+
+class GoalWindowSource:
+    """Hindsight-relabelled windows gathered from the training set held in RAM.
+
+    Args:
+        config: the policy config (features, windows, goal space, device).
+        dataset_meta: ``LeRobotDatasetMetadata`` of the training set (``lerobot-train`` passes it).
+        dataset_stats: the dataset stats the preprocessor normalizes with.
+    """
+
+    def __init__(self, config: GoalConditionedConfig, dataset_meta: Any, dataset_stats: dict | None) -> None:
+        self.config = config
+        check_dataset_features(config, dataset_meta.features)
+        widths = {**config.state_dims, ACTION: config.action_dim}
+        table = FrameTable.from_dataset_meta(dataset_meta, widths)
+        normalizer = NormalizerProcessorStep(
+            features={**config.input_features, **config.output_features},
+            norm_map=config.normalization_mapping,
+            stats=dataset_stats,
+        )
+        normalized = transition_to_batch(normalizer(batch_to_transition(dict(table.columns))))
+        device = torch.device(config.device or "cpu")
+        table.map_columns(
+            lambda key, col: normalized[key].to(device=device, dtype=torch.float32).contiguous()
+        )
+        self.table = table
+        logger.info("%s window table: %d frames from %s", config.type, table.num_frames, dataset_meta.root)
+
+    def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
+        """Windows starting at the batch's frames ``index`` (B,), each relabelled with its last real state."""
+        if INDEX_KEY not in batch:
+            raise KeyError(f"{self.config.type} training batch needs the absolute frame index {INDEX_KEY!r}")
+        cfg = self.config
+        win = self.table.windows(batch[INDEX_KEY], cfg.window_min_length, cfg.window_max_length, generator)
+        self._check_matches(batch, {key: value[:, 0] for key, value in win.values.items()})
+        states = state_input(cfg, win.values, window=True)  # (B, T, 19)
+        goal = hindsight_goal(win.last, cfg.goal_space).clamp(-cfg.input_clip, cfg.input_clip)  # (B, G)
+        return TrainingWindows(states=states, actions=win.values[ACTION], goal=goal, is_pad=win.is_pad)
+
+    def _check_matches(self, batch: dict[str, Tensor], first: dict[str, Tensor]) -> None:
+        """The table's first window frame must equal the (normalized) frame the trainer loaded."""
+        for key, value in first.items():
+            if key not in batch:
+                continue
+            gap = (batch[key].to(value.device, value.dtype) - value).abs().max().item()
+            if gap > TABLE_CHECK_ATOL:
+                raise RuntimeError(
+                    f"{self.config.type} window table disagrees with the trainer's batch for {key!r} (max gap "
+                    f"{gap:.3g}): the table was read from another dataset, or with other normalization stats"
+                )
+
+
+def check_dataset_features(config: GoalConditionedConfig, features: dict[str, dict]) -> None:
+    """Fail fast when a dataset lacks a needed feature or its widths differ from the policy's.
+
+    Raises:
+        ValueError: naming the feature, the dataset's shape and the expected one.
+    """
+    expected = {**config.state_dims, ACTION: config.action_dim}
+    for key, width in expected.items():
+        if key not in features:
+            raise ValueError(f"dataset has no feature {key!r}; {config.type} expects one of shape ({width},)")
+        shape = tuple(features[key]["shape"])
+        if shape != (width,):
+            raise ValueError(f"dataset feature {key!r} has shape {shape}; {config.type} expects ({width},)")
+
+
+def masked_action_nll(
+    dist: DiscretizedLogisticMixture, actions: Tensor, is_pad: Tensor
+) -> tuple[Tensor, Tensor]:
+    """Action NLL summed over action dims, averaged over real steps.
+
+    Args:
+        dist: the decoder's mixture over (B, T, A).
+        actions: (B, T, A) normalized actions.
+        is_pad: (B, T) bool padding mask.
+
+    Returns:
+        The scalar mean over all real steps of the batch, and the (B,) mean over each window's real steps.
+    """
+    nll = -dist.log_prob(actions).sum(dim=-1)  # (B, T)
+    valid = (~is_pad).to(nll.dtype)  # (B, T)
+    per_window = (nll * valid).sum(dim=1) / valid.sum(dim=1).clamp_min(1.0)  # (B,)
+    return (nll * valid).sum() / valid.sum().clamp_min(1.0), per_window
+
+
+class GoalConditionedDecoder(nn.Module):
+    """pi(a_t | s_t, s_g, z): a recurrent core over ``[s_t, s_g, z]`` and a discretized-logistic head.
+
+    Args:
+        config: decoder sizes, goal space and action head settings.
+        latent_dim: width of the plan ``z`` (0: no plan, GCBC).
+    """
+
+    def __init__(self, config: GoalConditionedConfig, latent_dim: int = 0) -> None:
+        super().__init__()
+        self.latent_dim = latent_dim
+        input_size = config.state_dim + config.goal_dim + latent_dim
+        self.core = RecurrentCore(
+            input_size, config.decoder_hidden_size, config.decoder_num_layers, config.rnn_type
+        )
+        self.head = DiscretizedLogisticHead(
+            config.decoder_hidden_size,
+            config.action_dim,
+            config.num_mixture_components,
+            num_bins=config.num_action_bins,
+            log_scale_min=config.log_scale_min,
+        )
+
+    def _inputs(self, states: Tensor, goal: Tensor, z: Tensor | None) -> Tensor:
+        """[s, s_g, z] with the goal and plan broadcast over any time axis of ``states``."""
+        extra = [goal] if z is None else [goal, z]
+        if (z is None) != (self.latent_dim == 0):
+            raise ValueError(
+                f"decoder built with latent_dim={self.latent_dim} got z={'None' if z is None else 'a plan'}"
+            )
+        if states.dim() == 3:
+            extra = [e.unsqueeze(1).expand(-1, states.shape[1], -1) for e in extra]  # (B, T, *)
+        return torch.cat([states, *extra], dim=-1)  # (B, [T,] S + G + Z)
+
+    def forward(self, states: Tensor, goal: Tensor, z: Tensor | None = None) -> DiscretizedLogisticMixture:
+        """Teacher-forced over a window from a zero state: states (B, T, S), goal (B, G), z (B, Z)."""
+        features, _ = self.core(self._inputs(states, goal, z))  # (B, T, H)
+        return self.head(features)  # over (B, T, A)
+
+    def step(
+        self, state: Tensor, goal: Tensor, z: Tensor | None, rnn_state: RecurrentState
+    ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
+        """One acting step: state (B, S), goal (B, G), z (B, Z) -> mixture over (B, A), new RNN state."""
+        features, rnn_state = self.core.step(self._inputs(state, goal, z), rnn_state)  # (B, H)
+        return self.head(features), rnn_state
