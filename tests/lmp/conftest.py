@@ -1,0 +1,89 @@
+"""Tiny real LeRobotDatasets and tiny LMP/GCBC policies for the goal-conditioned policy tests."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lerobot_play  # noqa: F401  (registers lmp, gcbc and the goal processor steps)
+from lerobot_play.datasets.features import (
+    ACTION,
+    ACTION_DIM,
+    ENV_DIM,
+    FPS,
+    OBS_ENV_STATE,
+    OBS_STATE,
+    SOURCE_KEY,
+    STATE_DIM,
+    dataset_features,
+)
+
+EPISODES = ((30, "human"), (50, "cloned"), (20, "random"), (60, "human"))
+"""(length, source) of each episode of the shared test dataset: 160 frames."""
+
+TINY = {
+    "decoder_hidden_size": 32,
+    "decoder_num_layers": 1,
+    "num_mixture_components": 3,
+    "window_min_length": 8,
+    "window_max_length": 16,
+    "drop_n_last_frames": 0,
+    "device": "cpu",
+    "push_to_hub": False,
+}
+"""Overrides that make a goal-conditioned config tiny (shared by LMP and GCBC)."""
+
+TINY_LMP = {
+    **TINY,
+    "latent_dim": 4,
+    "posterior_hidden_size": 16,
+    "prior_hidden_size": 16,
+    "prior_num_layers": 1,
+}
+
+
+def write_goal_dataset(root: Path, episodes=EPISODES, seed: int = 0) -> Path:
+    """A play dataset built with the project schema: ``observation.state[0]`` holds the absolute frame
+    index and ``observation.environment_state[0]`` the episode index; the rest are smooth random walks
+    and the actions a deterministic function of the state (learnable)."""
+    from lerobot.datasets import LeRobotDataset
+
+    rng = np.random.default_rng(seed)
+    ds = LeRobotDataset.create("local/lmp_test", FPS, dataset_features(), root=root, use_videos=False)
+    frame = 0
+    for episode, (length, source) in enumerate(episodes):
+        walk = np.cumsum(rng.normal(0.0, 0.05, (length, STATE_DIM + ENV_DIM)), axis=0)
+        for t in range(length):
+            state = walk[t, :STATE_DIM].astype(np.float32)
+            env = walk[t, STATE_DIM:].astype(np.float32)
+            state[0], env[0] = frame, episode
+            action = np.tanh(np.sin(3.0 * walk[t, 1 : 1 + ACTION_DIM] + t / 7.0)).astype(np.float32)
+            ds.add_frame(
+                {OBS_STATE: state, OBS_ENV_STATE: env, ACTION: action, SOURCE_KEY: source, "task": "play"}
+            )
+            frame += 1
+        ds.save_episode()
+    ds.finalize()
+    return root
+
+
+@pytest.fixture(scope="session")
+def goal_dataset_root(tmp_path_factory) -> Path:
+    """Root of the shared 4-episode test dataset (read-only)."""
+    return write_goal_dataset(tmp_path_factory.mktemp("lmp_ds") / "ds")
+
+
+@pytest.fixture(scope="session")
+def goal_dataset_meta(goal_dataset_root):
+    from lerobot.datasets import LeRobotDatasetMetadata
+
+    return LeRobotDatasetMetadata("local/lmp_test", root=goal_dataset_root)
+
+
+def make_tiny_policy(policy_type: str, meta=None, **overrides):
+    """A tiny ``lmp`` or ``gcbc`` policy built by LeRobot's own factory from the dataset metadata."""
+    from lerobot.policies.factory import make_policy, make_policy_config
+
+    fields = {**(TINY_LMP if policy_type == "lmp" else TINY), **overrides}
+    cfg = make_policy_config(policy_type, **fields)
+    return make_policy(cfg, ds_meta=meta)
