@@ -1,0 +1,68 @@
+"""``lerobot-play hub push|pull --key=value ...``: move datasets and checkpoints to and from a Hub.
+
+Examples::
+
+    lerobot-play hub push --path=outputs/play_human --repo_id=me/playroom-human --repo_type=dataset
+    lerobot-play hub push --path=outputs/train/bc/checkpoints/last --repo_id=me/play-bc --repo_type=model \
+        --revision=exp1 --tag=v0.1 --endpoint=http://mirror.local:8090
+    lerobot-play hub pull --repo_id=me/playroom-human --repo_type=dataset --revision=v3.0 --local_dir=data/ph
+
+Flags are documented in :mod:`lerobot_play.hub.configs`; behaviour in ``docs/hub.md``.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+
+import draccus
+
+from lerobot_play.hub.configs import HubPullConfig, HubPushConfig
+from lerobot_play.hub.endpoint import HubInputError
+
+_USAGE = (
+    "usage: lerobot-play hub push --path=DIR --repo_id=NS/NAME --repo_type=dataset|model [--revision=BRANCH] "
+    "[--tag=TAG] [--endpoint=URL] [--private=false] [--card=true]\n"
+    "       lerobot-play hub pull --repo_id=NS/NAME --repo_type=dataset|model [--revision=REV_OR_TAG] "
+    "[--local_dir=DIR] [--endpoint=URL]\n"
+    "`lerobot-play hub push --help` / `lerobot-play hub pull --help` list every flag."
+)
+
+
+def main(argv: list[str]) -> None:
+    """Run ``hub push`` or ``hub pull`` with LeRobot-style flags."""
+    if not argv or argv[0] in ("-h", "--help"):
+        print(_USAGE)
+        return
+    action, rest = argv[0], argv[1:]
+    if action not in ("push", "pull"):
+        sys.exit(f"lerobot-play hub: action={action!r}: expected 'push' or 'pull'\n\n{_USAGE}")
+    if not logging.getLogger().handlers:
+        logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+    try:
+        if action == "push":
+            from lerobot_play.hub.push import push
+
+            cfg = draccus.parse(config_class=HubPushConfig, args=rest)
+            result = push(
+                cfg.path, cfg.repo_id, cfg.repo_type, revision=cfg.revision, tag=cfg.tag, endpoint=cfg.endpoint,
+                private=cfg.private, card=cfg.card, license=cfg.license, push_videos=cfg.push_videos,
+                commit_message=cfg.commit_message,
+            )  # fmt: skip
+            print(
+                f"pushed {result.repo_type} {result.repo_id}@{result.revision} to {result.endpoint}: "
+                f"commit {result.commit_oid} ({'new' if result.new_commit else 'unchanged'}), "
+                f"{result.num_files} files, {result.num_bytes} bytes, tags {list(result.tags)}"
+            )
+        else:
+            from lerobot_play.hub.pull import pull
+
+            cfg = draccus.parse(config_class=HubPullConfig, args=rest)
+            result = pull(cfg.repo_id, cfg.repo_type, cfg.revision, cfg.local_dir, cfg.endpoint)
+            print(
+                f"pulled {result.repo_type} {result.repo_id}@{result.revision} (commit {result.commit_oid}) "
+                f"from {result.endpoint}: {result.num_files} files, {result.num_bytes} bytes -> {result.local_dir}"
+                f"\n{result.description}"
+            )
+    except HubInputError as err:
+        sys.exit(f"lerobot-play hub {action}: {err}")
