@@ -16,6 +16,9 @@ Action, 8-D float32, applied for one 1/30 s control step: a change of the end-ef
 (3), a change of its orientation (3, an axis-angle increment in the world frame), and a change of the two
 finger targets (2). Finite actions outside ``ACTION_LOW``/``ACTION_HIGH`` are clipped to the bounds;
 NaN/inf actions are an error.
+
+Joint-limited dimensions (fingers, door, drawer, buttons) have bounds a few millimetres wider than their
+joint ranges: MuJoCo's soft joint limits let a pushed joint overshoot its range very slightly.
 """
 
 from __future__ import annotations
@@ -58,8 +61,8 @@ STATE_DIMS: tuple[Dim, ...] = (
     Dim("ee_roll", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler x (xyz order)"),
     Dim("ee_pitch", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler y"),
     Dim("ee_yaw", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler z"),
-    Dim("finger_left", "m", 0.0, 0.05, "left finger opening from the gripper centre line"),
-    Dim("finger_right", "m", 0.0, 0.05, "right finger opening from the gripper centre line"),
+    Dim("finger_left", "m", -0.002, 0.042, "left finger opening from the gripper centre line (joint range 0..0.04)"),
+    Dim("finger_right", "m", -0.002, 0.042, "right finger opening from the gripper centre line (0..0.04)"),
 )
 
 # Objects in the scene, `observation.environment_state` (env key `environment_state`).
@@ -70,11 +73,11 @@ ENV_DIMS: tuple[Dim, ...] = (
     Dim("block_roll", "rad", -_PI, _PI, "block orientation, Euler x (xyz order)"),
     Dim("block_pitch", "rad", -_PI, _PI, "block orientation, Euler y"),
     Dim("block_yaw", "rad", -_PI, _PI, "block orientation, Euler z"),
-    Dim("door", "m", 0.0, 1.0, "sliding-door position along its rail (0 = fully left/closed)"),
-    Dim("drawer", "m", 0.0, 1.0, "drawer opening (0 = closed)"),
-    Dim("button_red", "m", 0.0, 0.05, "red button displacement (0 = up, at rest)"),
-    Dim("button_green", "m", 0.0, 0.05, "green button displacement"),
-    Dim("button_blue", "m", 0.0, 0.05, "blue button displacement"),
+    Dim("door", "m", -0.005, 0.285, "sliding-door position along its rail (0 = fully left/closed, 0.28 = right)"),
+    Dim("drawer", "m", -0.005, 0.155, "drawer opening (0 = closed, 0.15 = fully open)"),
+    Dim("button_red", "m", -0.002, 0.017, "red button displacement (0 = up, at rest; travel 0.015)"),
+    Dim("button_green", "m", -0.002, 0.017, "green button displacement"),
+    Dim("button_blue", "m", -0.002, 0.017, "blue button displacement"),
 )
 
 ACTION_DIMS: tuple[Dim, ...] = (

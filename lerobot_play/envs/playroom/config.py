@@ -1,0 +1,211 @@
+"""LeRobot env config ``playroom``: ``--env.type=playroom --env.task=all|<name>|<a,b,...>``.
+
+``create_envs`` returns ``{"playroom": {task_index: VectorEnv}}`` (``task_index`` = position in
+``tasks.TASKS``), one vector env per selected task. Held-out task instances are drawn from
+``lerobot_play.envs.playroom.suite.load_suite()`` when that module exists (``suite="auto"``); its return
+value is either a mapping ``task name -> sequence of TaskInstance`` or a flat sequence of TaskInstance.
+Importing this module does not import mujoco.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import partial
+
+import gymnasium as gym
+from lerobot.configs import FeatureType, PolicyFeature
+from lerobot.envs.configs import EnvConfig
+
+from lerobot_play.datasets import features as F
+
+ENV_TYPE = "playroom"
+GYM_ID = "lerobot_play/Playroom-v0"
+SUITE_MODULE = "lerobot_play.envs.playroom.suite"
+SUITE_CHOICES = ("auto", "require", "none")
+OBS_TYPES = ("state", "pixels_agent_pos", "pixels_state")  # mirrors env.OBS_TYPES (no mujoco import here)
+RESET_MODES = ("start", "neutral")
+# The 18 task names in TASKS order (mirrors tasks.TASK_NAMES; a test keeps them equal).
+TASK_NAMES: tuple[str, ...] = (
+    "grasp_lift",
+    "grasp_upright",
+    "grasp_flat",
+    "open_drawer",
+    "close_drawer",
+    "open_sliding",
+    "close_sliding",
+    "knock",
+    "sweep",
+    "push_red",
+    "push_green",
+    "push_blue",
+    "put_into_shelf",
+    "pull_out_of_shelf",
+    "rotate_left",
+    "rotate_right",
+    "sweep_left",
+    "sweep_right",
+)
+
+
+def parse_tasks(task: str | None) -> list[str]:
+    """``"all"``, one name or a comma list -> task names in TASKS order.
+
+    Raises:
+        ValueError: naming the unknown task(s) and listing the valid names.
+    """
+    if task is None or task.strip() in ("", "all"):
+        return list(TASK_NAMES)
+    names = [t.strip() for t in task.split(",") if t.strip()]
+    unknown = [n for n in names if n not in TASK_NAMES]
+    if unknown:
+        raise ValueError(
+            f"env.task: unknown task(s) {unknown}; expected 'all' or names from {list(TASK_NAMES)}"
+        )
+    return [n for n in TASK_NAMES if n in names]
+
+
+@EnvConfig.register_subclass(ENV_TYPE)
+@dataclass
+class PlayroomEnvConfig(EnvConfig):
+    """The Playroom as a LeRobot env.
+
+    Args:
+        task: ``all``, one task name, or a comma-separated list (evaluated in TASKS order).
+        fps: control rate (fixed at 30 Hz).
+        episode_length: max control steps per episode (MCIL: 240 = 8 s).
+        obs_type: ``state`` | ``pixels_agent_pos`` | ``pixels_state``.
+        render_mode: ``rgb_array`` (videos of lerobot-eval).
+        reset_mode: ``start`` (arm as saved) or ``neutral`` (arm at home, MCIL protocol).
+        suite: ``auto`` = use ``suite.load_suite()`` instances if the module exists, ``require`` = fail
+            without it, ``none`` = sample the tasks' start distributions.
+        include_goal: emit the 19-D ``goal`` observation (-> ``observation.goal``); needs instances.
+            None = iff a suite is used.
+        cameras: camera names for the pixels obs types.
+        observation_height: image height for pixels obs.
+        observation_width: image width for pixels obs.
+    """
+
+    task: str | None = "all"
+    fps: int = F.FPS
+    episode_length: int = 240
+    obs_type: str = "state"
+    render_mode: str = "rgb_array"
+    reset_mode: str = "start"
+    suite: str = "auto"
+    include_goal: bool | None = None
+    cameras: tuple[str, ...] = ("side",)
+    observation_height: int = 128
+    observation_width: int = 128
+    features: dict[str, PolicyFeature] = field(default_factory=dict)
+    features_map: dict[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        parse_tasks(self.task)
+        for name, value, choices in (
+            ("env.obs_type", self.obs_type, OBS_TYPES),
+            ("env.reset_mode", self.reset_mode, RESET_MODES),
+            ("env.suite", self.suite, SUITE_CHOICES),
+        ):
+            if value not in choices:
+                raise ValueError(f"{name}: expected one of {list(choices)}, got {value!r}")
+        if self.fps != F.FPS:
+            raise ValueError(f"env.fps: the Playroom runs at {F.FPS} Hz, got {self.fps}")
+        if self.episode_length < 1:
+            raise ValueError(f"env.episode_length: expected a positive int, got {self.episode_length}")
+        if self.suite == "require" and not self.suite_available():
+            raise ValueError(f"env.suite: 'require' but {SUITE_MODULE} is not installed")
+        if self.include_goal is None:
+            self.include_goal = self.suite != "none" and self.suite_available()
+        self.features = {F.ACTION: PolicyFeature(type=FeatureType.ACTION, shape=(F.ACTION_DIM,))}
+        self.features_map = {F.ACTION: F.ACTION}
+        self.features[F.ENV_KEY_STATE] = PolicyFeature(type=FeatureType.STATE, shape=(F.STATE_DIM,))
+        self.features_map[F.ENV_KEY_STATE] = F.OBS_STATE
+        if self.obs_type != "pixels_agent_pos":
+            self.features[F.ENV_KEY_ENV_STATE] = PolicyFeature(type=FeatureType.ENV, shape=(F.ENV_DIM,))
+            self.features_map[F.ENV_KEY_ENV_STATE] = F.OBS_ENV_STATE
+        if self.include_goal:
+            self.features[F.ENV_KEY_GOAL] = PolicyFeature(type=FeatureType.STATE, shape=(F.FULL_STATE_DIM,))
+            self.features_map[F.ENV_KEY_GOAL] = F.OBS_GOAL
+        if self.obs_type.startswith("pixels"):
+            for cam in self.cameras:
+                key = f"{F.ENV_KEY_PIXELS}/{cam}"
+                shape = (self.observation_height, self.observation_width, 3)
+                self.features[key] = PolicyFeature(type=FeatureType.VISUAL, shape=shape)
+                self.features_map[key] = F.OBS_IMAGES_PREFIX + cam
+
+    @staticmethod
+    def suite_available() -> bool:
+        """Whether the held-out suite module (owned by the evaluation side) is installed."""
+        try:
+            return importlib.util.find_spec(SUITE_MODULE) is not None
+        except ModuleNotFoundError:
+            return False
+
+    @property
+    def package_name(self) -> str:
+        return "lerobot_play.envs"
+
+    @property
+    def gym_id(self) -> str:
+        return GYM_ID
+
+    @property
+    def task_names(self) -> list[str]:
+        """Selected task names in TASKS order."""
+        return parse_tasks(self.task)
+
+    @property
+    def gym_kwargs(self) -> dict:
+        return {
+            "obs_type": self.obs_type,
+            "render_mode": self.render_mode,
+            "max_episode_steps": self.episode_length,
+            "reset_mode": self.reset_mode,
+            "include_goal": bool(self.include_goal),
+            "cameras": tuple(self.cameras),
+            "image_size": (self.observation_height, self.observation_width),
+        }
+
+    def _instances(self) -> dict[str, list] | None:
+        if self.suite == "none" or not self.suite_available():
+            return None
+        loaded = importlib.import_module(SUITE_MODULE).load_suite()
+        if isinstance(loaded, Mapping):
+            return {name: list(insts) for name, insts in loaded.items()}
+        by_task: dict[str, list] = {}
+        for inst in loaded:
+            by_task.setdefault(inst.task, []).append(inst)
+        return by_task
+
+    def create_envs(
+        self, n_envs: int, use_async_envs: bool = False
+    ) -> dict[str, dict[int, gym.vector.VectorEnv]]:
+        """One vector env of ``n_envs`` Playroom envs per selected task: ``{"playroom": {index: env}}``."""
+        from gymnasium.vector import AutoresetMode
+        from lerobot.envs.utils import freeze_after_episode_end
+
+        if n_envs < 1:
+            raise ValueError(f"n_envs: expected >= 1, got {n_envs}")
+        instances = self._instances()
+        env_cls = gym.vector.AsyncVectorEnv if (use_async_envs and n_envs > 1) else gym.vector.SyncVectorEnv
+        extra = {"context": "forkserver"} if env_cls is gym.vector.AsyncVectorEnv else {}
+        out: dict[int, gym.vector.VectorEnv] = {}
+        for name in self.task_names:
+            task_instances = None
+            if instances is not None:
+                task_instances = instances.get(name) or None
+                if task_instances is None and self.include_goal:
+                    raise ValueError(f"env.suite: the suite has no instances for task {name!r}")
+            fn = partial(_make_env, task=name, instances=task_instances, **self.gym_kwargs)
+            fns = [freeze_after_episode_end(fn) for _ in range(n_envs)]
+            out[TASK_NAMES.index(name)] = env_cls(fns, autoreset_mode=AutoresetMode.SAME_STEP, **extra)
+        return {ENV_TYPE: out}
+
+
+def _make_env(**kwargs):
+    from lerobot_play.envs.playroom.env import PlayroomEnv
+
+    return PlayroomEnv(**kwargs)

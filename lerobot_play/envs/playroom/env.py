@@ -1,0 +1,326 @@
+"""PlayroomEnv: the gymnasium env of the Playroom (MuJoCo), LeRobot conventions.
+
+Observation (dict, float32): ``agent_pos`` (8: EE position, EE Euler angles relative to the home
+"gripper down" frame, two finger openings), ``environment_state`` (11: block position, block Euler angles,
+door, drawer, red/green/blue button displacements), ``goal`` (19, only when the env has task instances or
+``include_goal=True``), and ``pixels`` ({camera: HxWx3 uint8}, only for the ``pixels_*`` obs types).
+Action: 8-D deltas (see :mod:`lerobot_play.datasets.features`); finite out-of-bound values are clipped,
+NaN/inf and wrong shapes raise ``ValueError``. 30 control steps per second.
+
+Tasks (``task=`` one of ``tasks.TASK_NAMES``; ``None`` = free play); success (``info["is_success"]``) is the
+task predicate between the start snapshot and now; see docs/playroom.md for the table:
+
+=================== ==============================================================================
+grasp_lift          block starts in the open drawer; success when it is taken out (centre above desk)
+grasp_upright       block starts standing; grasp it and lift it 5 cm
+grasp_flat          block starts flat; grasp it and lift it 5 cm
+open_drawer         drawer starts closed; open it by > 10 cm
+close_drawer        drawer starts open; close it to < 2 cm
+open_sliding        door starts left; slide it right past 22 cm
+close_sliding       door starts right; slide it left under 3 cm
+knock               block starts standing; knock it over (> 60 deg tilt), not holding it
+sweep               block starts near the right edge, drawer open; push it into the drawer
+push_red/green/blue press the button past its press depth (toggles its light)
+put_into_shelf      block starts on the desk; put it into the shelf cubby
+pull_out_of_shelf   block starts in the shelf; take it out
+rotate_left/right   flat block; turn it 60-150 deg counter-/clockwise on the desk, let go
+sweep_left/right    flat block; push/roll it 10 cm sideways on the desk, not carrying it
+=================== ==============================================================================
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import gymnasium as gym  # noqa: E402
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+from gymnasium import spaces  # noqa: E402
+
+from lerobot_play.datasets import features as F  # noqa: E402
+from lerobot_play.envs.playroom import scenes  # noqa: E402
+from lerobot_play.envs.playroom.controller import DeltaEEController  # noqa: E402
+from lerobot_play.envs.playroom.instances import TaskInstance  # noqa: E402
+from lerobot_play.envs.playroom.physics import CAMERAS, PhysicsUnstableError, PlayroomPhysics  # noqa: E402
+from lerobot_play.envs.playroom.state import SceneState  # noqa: E402
+from lerobot_play.envs.playroom.tasks import PREDICATE_VERSION, TASK_NAMES, Task, get_task  # noqa: E402
+
+logger = logging.getLogger(__name__)
+
+OBS_TYPES = ("state", "pixels_agent_pos", "pixels_state")
+"""``state``: agent_pos + environment_state; ``pixels_agent_pos``: pixels + agent_pos;
+``pixels_state``: pixels + agent_pos + environment_state."""
+RESET_MODES = ("start", "neutral")
+"""``start``: the arm as sampled/saved; ``neutral``: the arm at the exact home pose (MCIL protocol)."""
+MAX_START_TRIES = 20
+"""Start samples tried until the task predicate is false at the start."""
+FREE_PLAY_DESCRIPTION = "free play"
+_RESET_OPTIONS = ("instance", "arm")
+
+
+class PlayroomEnv(gym.Env):
+    """The Playroom: a Panda-like arm, a block, buttons + lights, a drawer, a sliding door and a shelf.
+
+    Args:
+        task: a task name (``tasks.TASK_NAMES``) or None for free play.
+        obs_type: one of :data:`OBS_TYPES`.
+        render_mode: only ``"rgb_array"``.
+        max_episode_steps: episode length (control steps at 30 Hz) before truncation.
+        instances: task instances to draw the start state from at each reset (instead of the task's
+            start distribution); enables the ``goal`` observation.
+        reset_mode: :data:`RESET_MODES`; can be overridden per reset with ``options={"arm": ...}``.
+        include_goal: add the 19-D ``goal`` observation (default: True iff ``instances`` are given).
+        cameras: cameras rendered into ``pixels`` (``physics.CAMERAS``).
+        image_size: (height, width) of the ``pixels`` images.
+        render_size: (height, width) of :meth:`render` frames (camera "side").
+        terminate_on_success: end the episode at the first successful step.
+        raise_on_unstable: raise :class:`PhysicsUnstableError` instead of terminating with
+            ``info["physics_unstable"] = True``.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": F.FPS}
+
+    def __init__(
+        self,
+        task: str | None = None,
+        obs_type: str = "state",
+        render_mode: str | None = "rgb_array",
+        max_episode_steps: int = 240,
+        instances: list[TaskInstance] | tuple[TaskInstance, ...] | None = None,
+        reset_mode: str = "start",
+        include_goal: bool | None = None,
+        cameras: tuple[str, ...] = ("side",),
+        image_size: tuple[int, int] = (128, 128),
+        render_size: tuple[int, int] = (240, 320),
+        terminate_on_success: bool = True,
+        raise_on_unstable: bool = False,
+    ):
+        self._task: Task | None = get_task(task) if task is not None else None
+        _check_choice("obs_type", obs_type, OBS_TYPES)
+        _check_choice("reset_mode", reset_mode, RESET_MODES)
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode: expected 'rgb_array' or None, got {render_mode!r}")
+        if not isinstance(max_episode_steps, int) or max_episode_steps < 1:
+            raise ValueError(f"max_episode_steps: expected a positive int, got {max_episode_steps!r}")
+        for cam in cameras:
+            _check_choice("cameras", cam, CAMERAS)
+        for name, size in (("image_size", image_size), ("render_size", render_size)):
+            if len(size) != 2 or not all(isinstance(v, int) and 1 <= v <= 480 for v in size) or size[1] > 640:
+                raise ValueError(f"{name}: expected (height<=480, width<=640) positive ints, got {size!r}")
+        self._instances = tuple(instances or ())
+        for inst in self._instances:
+            self._check_instance(inst)
+        self.task = task
+        self.task_description = self._task.description if self._task else FREE_PLAY_DESCRIPTION
+        self.obs_type = obs_type
+        self.render_mode = render_mode
+        self._max_episode_steps = max_episode_steps
+        self.reset_mode = reset_mode
+        self.include_goal = bool(self._instances) if include_goal is None else include_goal
+        self.cameras = tuple(cameras)
+        self.image_size = tuple(image_size)
+        self.render_size = tuple(render_size)
+        self.terminate_on_success = terminate_on_success
+        self.raise_on_unstable = raise_on_unstable
+
+        self.physics = PlayroomPhysics()
+        self.controller = DeltaEEController(self.physics)
+        self.action_space = spaces.Box(F.ACTION_LOW, F.ACTION_HIGH, dtype=np.float32)
+        self.observation_space = self._make_observation_space()
+        self._vec = np.zeros(F.FULL_STATE_DIM)
+        self._start: SceneState | None = None
+        self._episode_task: Task | None = self._task
+        self.goal: np.ndarray | None = None
+        self._elapsed = 0
+        self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
+
+    # ------------------------------------------------------------------ spaces
+    def _make_observation_space(self) -> spaces.Dict:
+        obs: dict[str, spaces.Space] = {
+            F.ENV_KEY_STATE: spaces.Box(F.STATE_LOW, F.STATE_HIGH, dtype=np.float32)
+        }
+        if self.obs_type != "pixels_agent_pos":
+            obs[F.ENV_KEY_ENV_STATE] = spaces.Box(F.ENV_LOW, F.ENV_HIGH, dtype=np.float32)
+        if self.include_goal:
+            low = np.concatenate([F.STATE_LOW, F.ENV_LOW])
+            high = np.concatenate([F.STATE_HIGH, F.ENV_HIGH])
+            obs[F.ENV_KEY_GOAL] = spaces.Box(low, high, dtype=np.float32)
+        if self.obs_type.startswith("pixels"):
+            h, w = self.image_size
+            obs[F.ENV_KEY_PIXELS] = spaces.Dict(
+                {cam: spaces.Box(0, 255, (h, w, 3), dtype=np.uint8) for cam in self.cameras}
+            )
+        return spaces.Dict(obs)
+
+    # ------------------------------------------------------------------ reset / step
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode: a saved instance, a task start sample, or a free-play scene.
+
+        Options:
+            instance: a :class:`TaskInstance` to restore exactly (its goal becomes ``goal``).
+            arm: ``"start"`` or ``"neutral"`` (overrides ``reset_mode`` for this reset).
+        """
+        super().reset(seed=seed)
+        options = dict(options or {})
+        # keys of the host framework (e.g. LeRobot's "lerobot_new_rollout" marker) are ignored
+        unknown = sorted(k for k in options if k not in _RESET_OPTIONS and not str(k).startswith("lerobot_"))
+        if unknown:
+            raise ValueError(f"options: unknown keys {unknown}; expected a subset of {list(_RESET_OPTIONS)}")
+        arm = options.get("arm", self.reset_mode)
+        _check_choice("options['arm']", arm, RESET_MODES)
+        instance = options.get("instance")
+        if instance is None and self._instances:
+            instance = self._instances[int(self.np_random.integers(len(self._instances)))]
+        if instance is not None:
+            self._check_instance(instance)
+            self.physics.set_state(instance.physics_state)
+            self._episode_task = get_task(instance.task)
+            self.goal = instance.goal.copy()
+        else:
+            if self.include_goal:
+                raise ValueError(
+                    "options['instance']: include_goal=True needs a TaskInstance (its goal); "
+                    "pass one or construct the env with instances=..."
+                )
+            self._sample_start()
+            self.goal = None
+        if arm == "neutral":
+            scenes.arm_neutral(self.physics)
+            scenes.finish(self.physics)
+        self.controller.reset()
+        self._start = self.physics.snapshot()
+        self._elapsed = 0
+        return self._observe(), self._info(success=False, reason="")
+
+    def _sample_start(self) -> None:
+        task = self._task
+        for _ in range(MAX_START_TRIES):
+            if task is None:
+                scenes.sample_play_scene(self.np_random, self.physics)
+            else:
+                task.sample_start(self.np_random, self.physics)
+            scenes.finish(self.physics)
+            if self.physics.instability():
+                continue
+            start = SceneState.from_vector(self.physics.observation_vector())
+            if task is None or not task.predicate(start, start):
+                return
+        raise RuntimeError(f"task {self.task!r}: no valid start state in {MAX_START_TRIES} samples")
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (F.ACTION_DIM,):
+            raise ValueError(f"action: expected shape ({F.ACTION_DIM},), got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action: expected finite values, got {a.tolist()}")
+        self.controller.apply(a)
+        self.physics.step()
+        self._elapsed += 1
+        obs = self._observe()
+        reason = self.physics.instability()
+        task = self._episode_task
+        success = False
+        if task is not None and not reason:
+            success = task.predicate(self._start, SceneState.from_vector(self._vec))
+        if reason:
+            if self.raise_on_unstable:
+                raise PhysicsUnstableError(reason)
+            logger.warning("Playroom physics unstable, ending the episode: %s", reason)
+        terminated = bool(reason) or (success and self.terminate_on_success)
+        truncated = self._elapsed >= self._max_episode_steps
+        return obs, float(success), terminated, truncated, self._info(success, reason)
+
+    def _observe(self) -> dict:
+        vec = self._vec
+        self.physics.read_observation(vec[: F.STATE_DIM], vec[F.STATE_DIM :])
+        obs = {F.ENV_KEY_STATE: vec[: F.STATE_DIM].astype(np.float32)}
+        if self.obs_type != "pixels_agent_pos":
+            obs[F.ENV_KEY_ENV_STATE] = vec[F.STATE_DIM :].astype(np.float32)
+        if self.include_goal:
+            obs[F.ENV_KEY_GOAL] = self.goal.astype(np.float32)
+        if self.obs_type.startswith("pixels"):
+            obs[F.ENV_KEY_PIXELS] = {cam: self._render(cam, self.image_size) for cam in self.cameras}
+        return obs
+
+    def _info(self, success: bool, reason: str) -> dict:
+        return {
+            "is_success": bool(success),
+            "physics_unstable": bool(reason),
+            "unstable_reason": reason,
+            "lights": np.array(self.physics.lights()),
+        }
+
+    # ------------------------------------------------------------------ helpers
+    def _check_instance(self, inst: TaskInstance) -> None:
+        if not isinstance(inst, TaskInstance):
+            raise ValueError(f"instance: expected a TaskInstance, got {type(inst).__name__}")
+        get_task(inst.task)
+        if self._task is not None and inst.task != self._task.name:
+            raise ValueError(
+                f"instance.task: expected {self._task.name!r} (the env's task), got {inst.task!r}"
+            )
+        size = PlayroomPhysics.state_size(self.physics.model) if hasattr(self, "physics") else None
+        if size is not None and inst.physics_state.shape != (size,):
+            raise ValueError(
+                f"instance.physics_state: expected shape ({size},), got {inst.physics_state.shape}"
+            )
+        if inst.predicate_version != PREDICATE_VERSION:
+            logger.warning(
+                "instance.predicate_version %r differs from the current %r",
+                inst.predicate_version,
+                PREDICATE_VERSION,
+            )
+
+    @property
+    def start_state(self) -> SceneState | None:
+        """Snapshot taken at the last reset (what the predicate compares against)."""
+        return self._start
+
+    def snapshot(self) -> SceneState:
+        """Snapshot of now (with the light states)."""
+        return self.physics.snapshot()
+
+    def make_instance(self, goal: np.ndarray | None = None, meta: dict | None = None) -> TaskInstance:
+        """A :class:`TaskInstance` of the *current* physics state for this episode's task.
+
+        Call it right after :meth:`reset` to save a start state; ``goal`` defaults to the current 19-D state.
+        """
+        if self._episode_task is None:
+            raise ValueError("task: make_instance needs a task, the env is in free play (task=None)")
+        return TaskInstance(
+            task=self._episode_task.name,
+            physics_state=self.physics.get_state(),
+            goal=self.physics.observation_vector() if goal is None else np.asarray(goal, dtype=np.float64),
+            predicate_version=PREDICATE_VERSION,
+            meta=dict(meta or {}),
+        )
+
+    def _render(self, camera: str, size: tuple[int, int]) -> np.ndarray:
+        renderer = self._renderers.get(size)
+        if renderer is None:
+            renderer = mujoco.Renderer(self.physics.model, height=size[0], width=size[1])
+            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
+            self._renderers[size] = renderer
+        renderer.update_scene(self.physics.data, camera=camera)
+        return renderer.render()
+
+    def render(self) -> np.ndarray:
+        """An HxWx3 uint8 frame of the "side" camera (``render_size``)."""
+        return self._render("side", self.render_size)
+
+    def close(self) -> None:
+        for renderer in self._renderers.values():
+            renderer.close()
+        self._renderers.clear()
+
+
+def _check_choice(field: str, value, choices) -> None:
+    if value not in choices:
+        raise ValueError(f"{field}: expected one of {list(choices)}, got {value!r}")
+
+
+__all__ = ["PlayroomEnv", "OBS_TYPES", "RESET_MODES", "TASK_NAMES", "PhysicsUnstableError"]

@@ -1,0 +1,312 @@
+"""The MuJoCo side of the Playroom: the only module that knows MJCF names.
+
+:class:`PlayroomPhysics` loads ``assets/scene.xml``, caches every id/address it needs once, and offers
+named accessors (block pose, drawer/door/button positions, lights, arm joints, end-effector pose and
+Jacobian), a fast 19-D observation read, :meth:`PlayroomPhysics.snapshot` -> :class:`SceneState`, and
+get/set of the full physics state (``mjSTATE_INTEGRATION``: time, qpos, qvel, act, warm start, ctrl and the
+userdata that holds the light states), which is what task instances store.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from lerobot_play.datasets.features import ENV_DIM, FULL_STATE_DIM, STATE_DIM
+from lerobot_play.envs.playroom import layout
+from lerobot_play.envs.playroom.state import SceneState, _euler_from_rowmajor
+
+ASSETS_DIR = Path(__file__).parent / "assets"
+SCENE_XML = ASSETS_DIR / "scene.xml"
+
+ARM_JOINTS = tuple(f"arm/joint{i}" for i in range(1, 8))
+FINGER_JOINTS = ("gripper/left_finger_joint", "gripper/right_finger_joint")
+BUTTON_JOINTS = tuple(f"buttons/{c}_joint" for c in layout.BUTTON_NAMES)
+LIGHT_GEOMS = tuple(f"lights/{c}" for c in layout.BUTTON_NAMES)
+EE_SITE = "gripper/ee"
+BLOCK_JOINT = "block/free"
+DOOR_JOINT = "door/joint"
+DRAWER_JOINT = "drawer/joint"
+CAMERAS = ("side", "opposite")
+"""Cameras in the scene: "side" looks from the robot's right, "opposite" from beyond the cabinet."""
+
+_STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
+_LIGHTS = slice(0, 3)  # userdata: light on/off
+_LATCHES = slice(3, 6)  # userdata: button held past press depth
+_LIGHT_ON_GAIN = 2.8  # rgb multiplier of a lit light over its "off" material colour
+_LIGHT_EMISSION_ON = 1.0
+
+
+class PhysicsUnstableError(RuntimeError):
+    """Raised when the simulation diverges (NaN, MuJoCo warnings) or an object leaves the scene."""
+
+
+class PlayroomPhysics:
+    """MuJoCo model + data of the Playroom with named, allocation-free accessors.
+
+    Args:
+        xml_path: scene file to load (defaults to the packaged ``scene.xml``).
+    """
+
+    def __init__(self, xml_path: str | Path = SCENE_XML):
+        self.model = mujoco.MjModel.from_xml_path(str(xml_path))
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.n_substeps = layout.N_SUBSTEPS
+        jnt = lambda name: m.joint(name)  # noqa: E731
+        self.arm_qadr = np.array([jnt(n).qposadr[0] for n in ARM_JOINTS])
+        self.arm_dofadr = np.array([jnt(n).dofadr[0] for n in ARM_JOINTS])
+        self.finger_qadr = np.array([jnt(n).qposadr[0] for n in FINGER_JOINTS])
+        self.button_qadr = np.array([jnt(n).qposadr[0] for n in BUTTON_JOINTS])
+        self.block_qadr = int(jnt(BLOCK_JOINT).qposadr[0])
+        self.block_dofadr = int(jnt(BLOCK_JOINT).dofadr[0])
+        self.door_qadr = int(jnt(DOOR_JOINT).qposadr[0])
+        self.drawer_qadr = int(jnt(DRAWER_JOINT).qposadr[0])
+        self.door_dofadr = int(jnt(DOOR_JOINT).dofadr[0])
+        self.drawer_dofadr = int(jnt(DRAWER_JOINT).dofadr[0])
+        # env-state joints read in one gather: door, drawer, 3 buttons
+        self._fixture_qadr = np.array([self.door_qadr, self.drawer_qadr, *self.button_qadr])
+        self.arm_range = np.array([m.jnt_range[jnt(n).id] for n in ARM_JOINTS])
+        self.ee_site = m.site(EE_SITE).id
+        self.light_geoms = np.array([m.geom(n).id for n in LIGHT_GEOMS])
+        self.light_mats = np.array([m.geom_matid[g] for g in self.light_geoms])
+        self._light_off_rgba = m.mat_rgba[self.light_mats].copy()
+        self._light_on_rgba = np.clip(self._light_off_rgba * _LIGHT_ON_GAIN, 0.0, 1.0)
+        self._light_on_rgba[:, 3] = 1.0
+        self.home_key = m.key("home").id
+        self.ctrl_arm = slice(0, 7)
+        self.ctrl_fingers = slice(7, 9)
+        self._warnings_seen = 0
+        self._qpos = self.data.qpos  # cached views (stable for the lifetime of data)
+        self._userdata = self.data.userdata
+        self.reset_home()
+
+    # ---------------------------------------------------------------- state
+    def reset_home(self) -> None:
+        """Reset to the ``home`` keyframe (arm home, block flat, fixtures at 0, lights off)."""
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.home_key)
+        self.data.userdata[:] = 0.0
+        self.forward()
+
+    def forward(self) -> None:
+        """Recompute derived quantities (kinematics, contacts, sensors) after editing the state."""
+        mujoco.mj_forward(self.model, self.data)
+        self._sync_lights()
+        self._warnings_seen = int(self.data.warning.number.sum())
+
+    def get_state(self) -> np.ndarray:
+        """The full physics state (``mjSTATE_INTEGRATION``, incl. light states) as a float64 vector."""
+        out = np.empty(mujoco.mj_stateSize(self.model, _STATE_SPEC))
+        mujoco.mj_getState(self.model, self.data, out, _STATE_SPEC)
+        return out
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Restore a vector from :meth:`get_state` exactly (and recompute derived quantities).
+
+        Raises:
+            ValueError: if ``state`` has the wrong size for this model.
+        """
+        state = np.asarray(state, dtype=np.float64)
+        size = mujoco.mj_stateSize(self.model, _STATE_SPEC)
+        if state.shape != (size,):
+            raise ValueError(f"state: expected shape ({size},) (mjSTATE_INTEGRATION), got {state.shape}")
+        mujoco.mj_setState(self.model, self.data, state, _STATE_SPEC)
+        self.forward()
+
+    @staticmethod
+    def state_size(model: mujoco.MjModel) -> int:
+        """Length of :meth:`get_state` vectors for ``model``."""
+        return mujoco.mj_stateSize(model, _STATE_SPEC)
+
+    # ---------------------------------------------------------------- stepping
+    def step(self) -> None:
+        """Advance one 30 Hz control step (16 physics steps), update lights and kinematics."""
+        mujoco.mj_step(self.model, self.data, self.n_substeps)
+        # positions changed in the last substep: refresh kinematics so observations match qpos exactly
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_comPos(self.model, self.data)
+        self._update_buttons()
+
+    def _update_buttons(self) -> None:
+        u = self._userdata
+        q = self._qpos
+        for i, adr in enumerate(self.button_qadr):
+            depth = q[adr]
+            if u[3 + i] == 0.0:
+                if depth > layout.BUTTON_PRESS_DEPTH:
+                    u[3 + i] = 1.0
+                    u[i] = 1.0 - u[i]
+                    self._sync_light(i)
+            elif depth < layout.BUTTON_RELEASE_DEPTH:
+                u[3 + i] = 0.0
+
+    def _sync_light(self, i: int) -> None:
+        on = self._userdata[i] > 0.5
+        mat = self.light_mats[i]
+        self.model.mat_rgba[mat] = self._light_on_rgba[i] if on else self._light_off_rgba[i]
+        self.model.mat_emission[mat] = _LIGHT_EMISSION_ON if on else 0.0
+
+    def _sync_lights(self) -> None:
+        for i in range(3):
+            self._sync_light(i)
+
+    def instability(self) -> str:
+        """Why the simulation is not trustworthy now ('' if it is): NaN, MuJoCo warnings, block out of scene."""
+        d = self.data
+        warnings = int(d.warning.number.sum())
+        if warnings != self._warnings_seen:
+            self._warnings_seen = warnings
+            names = [mujoco.mjtWarning(i).name for i, n in enumerate(d.warning.number) if n > 0]
+            return f"MuJoCo warnings {names}"
+        q = self._qpos
+        a = self.block_qadr
+        x, y, z = q[a], q[a + 1], q[a + 2]
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+            return "non-finite block position"
+        lo, hi = layout.SCENE_LOW, layout.SCENE_HIGH
+        if not (lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1] and lo[2] <= z <= hi[2]):
+            return f"block left the scene at ({x:.3f}, {y:.3f}, {z:.3f})"
+        if z < layout.BLOCK_FLAT_Z - 0.01 and not self._block_over_drawer(x, y):
+            return f"block sank below the desk top at ({x:.3f}, {y:.3f}, {z:.3f})"
+        return ""
+
+    @staticmethod
+    def _block_over_drawer(x: float, y: float) -> bool:
+        x0, x1 = layout.DRAWER_INNER_X
+        return x0 - 0.03 <= x <= x1 + 0.03 and y <= layout.DESK_Y[0] + 0.17
+
+    # ---------------------------------------------------------------- observation
+    def read_observation(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> None:
+        """Fill ``agent_pos`` (8,) and ``environment_state`` (11,) in place (any float dtype)."""
+        d = self.data
+        p = d.site_xpos[self.ee_site]
+        r = d.site_xmat[self.ee_site]  # row-major world-from-EE
+        # relative to home: R_rel = R_ee @ diag(1, -1, -1) (negate columns 1 and 2)
+        rel = (r[0], -r[1], -r[2], r[3], -r[4], -r[5], r[6], -r[7], -r[8])
+        agent_pos[0:3] = p
+        agent_pos[3:6] = _euler_from_rowmajor(rel)
+        agent_pos[6:8] = self._qpos[self.finger_qadr]
+        a = self.block_qadr
+        environment_state[0:3] = self._qpos[a : a + 3]
+        environment_state[3:6] = _quat_to_euler_xyz(self._qpos[a + 3 : a + 7])
+        environment_state[6:11] = self._qpos[self._fixture_qadr]
+
+    def observation_vector(self) -> np.ndarray:
+        """The 19-D state vector (robot 8 + environment 11), float64."""
+        out = np.empty(FULL_STATE_DIM)
+        self.read_observation(out[:STATE_DIM], out[STATE_DIM:])
+        return out
+
+    def snapshot(self) -> SceneState:
+        """A :class:`SceneState` of now, including the light states."""
+        return SceneState.from_vector(self.observation_vector(), lights=self.lights())
+
+    # ---------------------------------------------------------------- named accessors
+    def ee_pos(self) -> np.ndarray:
+        """End-effector (grasp point between the fingers) position, world frame (view)."""
+        return self.data.site_xpos[self.ee_site]
+
+    def ee_xmat(self) -> np.ndarray:
+        """End-effector rotation, row-major 9-vector (view)."""
+        return self.data.site_xmat[self.ee_site]
+
+    def ee_jacobian(self, jacp: np.ndarray, jacr: np.ndarray) -> None:
+        """Fill the (3, nv) translational and rotational Jacobians of the end-effector site."""
+        mujoco.mj_jacSite(self.model, self.data, jacp, jacr, self.ee_site)
+
+    def arm_qpos(self) -> np.ndarray:
+        """The 7 arm joint angles (copy)."""
+        return self._qpos[self.arm_qadr]
+
+    def finger_qpos(self) -> np.ndarray:
+        """Left and right finger openings (copy)."""
+        return self._qpos[self.finger_qadr]
+
+    def set_arm(self, arm_qpos: np.ndarray, fingers: np.ndarray) -> None:
+        """Place the arm (7 joints) and fingers (2 openings) at rest, with matching actuator targets."""
+        d = self.data
+        d.qpos[self.arm_qadr] = arm_qpos
+        d.qpos[self.finger_qadr] = fingers
+        d.qvel[self.arm_dofadr] = 0.0
+        d.ctrl[self.ctrl_arm] = arm_qpos
+        d.ctrl[self.ctrl_fingers] = fingers
+
+    def set_arm_ctrl(self, arm_targets: np.ndarray, finger_targets: np.ndarray) -> None:
+        """Set the position-actuator targets of the 7 arm joints and 2 fingers."""
+        self.data.ctrl[self.ctrl_arm] = arm_targets
+        self.data.ctrl[self.ctrl_fingers] = finger_targets
+
+    def block_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Block centre position and (w, x, y, z) quaternion (copies)."""
+        a = self.block_qadr
+        return self._qpos[a : a + 3].copy(), self._qpos[a + 3 : a + 7].copy()
+
+    def set_block_pose(self, pos: np.ndarray, quat: np.ndarray) -> None:
+        """Place the block at rest at ``pos`` with orientation ``quat`` (w, x, y, z; normalised here)."""
+        quat = np.asarray(quat, dtype=np.float64)
+        a, v = self.block_qadr, self.block_dofadr
+        self.data.qpos[a : a + 3] = pos
+        self.data.qpos[a + 3 : a + 7] = quat / np.linalg.norm(quat)
+        self.data.qvel[v : v + 6] = 0.0
+
+    def door_position(self) -> float:
+        """Sliding-door position (m, 0 = fully left)."""
+        return float(self._qpos[self.door_qadr])
+
+    def drawer_position(self) -> float:
+        """Drawer opening (m, 0 = closed)."""
+        return float(self._qpos[self.drawer_qadr])
+
+    def set_fixtures(self, door: float, drawer: float) -> None:
+        """Set the door and drawer joint positions (at rest), clipped to their ranges."""
+        self.data.qpos[self.door_qadr] = min(max(door, 0.0), layout.DOOR_TRAVEL)
+        self.data.qpos[self.drawer_qadr] = min(max(drawer, 0.0), layout.DRAWER_TRAVEL)
+        self.data.qvel[self.door_dofadr] = 0.0
+        self.data.qvel[self.drawer_dofadr] = 0.0
+
+    def button_displacements(self) -> np.ndarray:
+        """Red, green, blue button displacements (m, 0 = up) (copy)."""
+        return self._qpos[self.button_qadr]
+
+    def lights(self) -> tuple[bool, bool, bool]:
+        """Red, green, blue light states."""
+        u = self._userdata
+        return bool(u[0] > 0.5), bool(u[1] > 0.5), bool(u[2] > 0.5)
+
+    def set_lights(self, lights: tuple[bool, bool, bool] | np.ndarray) -> None:
+        """Switch the three lights (red, green, blue) on/off (does not press any button)."""
+        self.data.userdata[_LIGHTS] = np.asarray(lights, dtype=np.float64)
+        self.data.userdata[_LATCHES] = 0.0
+        self._sync_lights()
+
+    def zero_velocities(self) -> None:
+        """Stop every body (used after editing a pose)."""
+        self.data.qvel[:] = 0.0
+        self.data.qacc_warmstart[:] = 0.0
+
+    def settle(self, n_control_steps: int) -> None:
+        """Let the scene come to rest for some control steps with the current actuator targets."""
+        for _ in range(n_control_steps):
+            self.step()
+
+
+def _quat_to_euler_xyz(q: np.ndarray) -> tuple[float, float, float]:
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    r = (
+        1 - 2 * (y * y + z * z),
+        2 * (x * y - w * z),
+        2 * (x * z + w * y),
+        2 * (x * y + w * z),
+        1 - 2 * (x * x + z * z),
+        2 * (y * z - w * x),
+        2 * (x * z - w * y),
+        2 * (y * z + w * x),
+        1 - 2 * (x * x + y * y),
+    )
+    return _euler_from_rowmajor(r)
+
+
+__all__ = ["PlayroomPhysics", "PhysicsUnstableError", "ENV_DIM", "STATE_DIM", "CAMERAS", "SCENE_XML"]

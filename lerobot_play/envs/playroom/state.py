@@ -1,0 +1,153 @@
+"""SceneState: the frozen snapshot a task predicate may read, and its exact 19-D vector form.
+
+Everything here is computable from the 19-D observation (robot 8 + environment 11, see
+:mod:`lerobot_play.datasets.features`), so predicates evaluated on live snapshots and on dataset frames
+agree exactly. The light states are carried along for display and checks but are *not* part of the vector,
+and predicates must not read them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from lerobot_play.datasets.features import ENV_DIM, FULL_STATE_DIM, STATE_DIM
+
+# Slices of the 19-D vector (robot 8 then environment 11).
+_EE_POS = slice(0, 3)
+_EE_EULER = slice(3, 6)
+_FINGERS = slice(6, 8)
+_BLOCK_POS = slice(STATE_DIM + 0, STATE_DIM + 3)
+_BLOCK_EULER = slice(STATE_DIM + 3, STATE_DIM + 6)
+_DOOR = STATE_DIM + 6
+_DRAWER = STATE_DIM + 7
+_BUTTONS = slice(STATE_DIM + 8, STATE_DIM + 11)
+
+
+@dataclass(frozen=True, eq=False)
+class SceneState:
+    """One snapshot of the Playroom, in the units of the observation (metres, radians).
+
+    Attributes:
+        ee_pos: end-effector position (3,), world frame.
+        ee_euler: end-effector orientation relative to the home frame, extrinsic xyz Euler angles (3,).
+        fingers: left and right finger openings (2,).
+        block_pos: block centre (3,).
+        block_euler: block orientation, extrinsic xyz Euler angles (3,).
+        door: sliding-door position (0 = fully left).
+        drawer: drawer opening (0 = closed).
+        buttons: red, green, blue button displacements (3,), 0 = up.
+        lights: red, green, blue light states, or None when unknown (e.g. rebuilt from a dataset vector).
+    """
+
+    ee_pos: np.ndarray
+    ee_euler: np.ndarray
+    fingers: np.ndarray
+    block_pos: np.ndarray
+    block_euler: np.ndarray
+    door: float
+    drawer: float
+    buttons: np.ndarray
+    lights: tuple[bool, bool, bool] | None = None
+
+    @classmethod
+    def from_vector(cls, vector: np.ndarray, lights: tuple[bool, bool, bool] | None = None) -> SceneState:
+        """Build a snapshot from a 19-D state vector (robot 8 + environment 11).
+
+        Raises:
+            ValueError: if ``vector`` does not hold 19 finite numbers.
+        """
+        v = np.asarray(vector, dtype=np.float64)
+        if v.shape != (FULL_STATE_DIM,):
+            raise ValueError(f"vector: expected shape ({FULL_STATE_DIM},), got {v.shape}")
+        if not np.isfinite(v).all():
+            raise ValueError(f"vector: expected finite values, got {v.tolist()}")
+        return cls(
+            ee_pos=v[_EE_POS],
+            ee_euler=v[_EE_EULER],
+            fingers=v[_FINGERS],
+            block_pos=v[_BLOCK_POS],
+            block_euler=v[_BLOCK_EULER],
+            door=float(v[_DOOR]),
+            drawer=float(v[_DRAWER]),
+            buttons=v[_BUTTONS],
+            lights=lights,
+        )
+
+    @classmethod
+    def from_observation(cls, agent_pos: np.ndarray, environment_state: np.ndarray) -> SceneState:
+        """Build a snapshot from the env's ``agent_pos`` (8,) and ``environment_state`` (11,)."""
+        agent_pos = np.asarray(agent_pos, dtype=np.float64).reshape(-1)
+        environment_state = np.asarray(environment_state, dtype=np.float64).reshape(-1)
+        if agent_pos.shape != (STATE_DIM,) or environment_state.shape != (ENV_DIM,):
+            raise ValueError(
+                f"agent_pos/environment_state: expected shapes ({STATE_DIM},)/({ENV_DIM},), "
+                f"got {agent_pos.shape}/{environment_state.shape}"
+            )
+        return cls.from_vector(np.concatenate([agent_pos, environment_state]))
+
+    def to_vector(self) -> np.ndarray:
+        """The 19-D float64 vector (robot 8 + environment 11) in the order of ``FULL_STATE_NAMES``."""
+        return np.concatenate(
+            [
+                self.ee_pos,
+                self.ee_euler,
+                self.fingers,
+                self.block_pos,
+                self.block_euler,
+                [self.door, self.drawer],
+                self.buttons,
+            ]
+        ).astype(np.float64)
+
+    def block_rotation(self) -> np.ndarray:
+        """Block rotation matrix (world from block) from its Euler angles."""
+        return euler_xyz_to_matrix(self.block_euler)
+
+    def block_long_axis_up(self) -> float:
+        """|cos| of the angle between the block's long axis and world z (1 = upright, 0 = flat)."""
+        return abs(float(self.block_rotation()[2, 0]))
+
+    def block_yaw_axis(self) -> np.ndarray:
+        """The block's long axis projected on the desk plane, as a unit 2-vector (or zeros if upright)."""
+        axis = self.block_rotation()[:2, 0]
+        norm = float(np.hypot(axis[0], axis[1]))
+        return axis / norm if norm > 1e-9 else np.zeros(2)
+
+
+def euler_xyz_to_matrix(euler: np.ndarray) -> np.ndarray:
+    """Rotation matrix of extrinsic xyz Euler angles (roll about x, then pitch about y, then yaw about z)."""
+    roll, pitch, yaw = (float(a) for a in euler)
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def matrix_to_euler_xyz(r: np.ndarray) -> tuple[float, float, float]:
+    """Extrinsic xyz Euler angles (roll, pitch, yaw) of a 3x3 rotation matrix (any row-major sequence)."""
+    r = np.asarray(r, dtype=np.float64).reshape(9)
+    return _euler_from_rowmajor(r)
+
+
+def _euler_from_rowmajor(r) -> tuple[float, float, float]:
+    # r: row-major 3x3 (indexable, 9 entries); R = Rz(yaw) Ry(pitch) Rx(roll).
+    sp = -r[6]
+    sp = 1.0 if sp > 1.0 else (-1.0 if sp < -1.0 else sp)
+    pitch = math.asin(sp)
+    if abs(sp) > _GIMBAL_LOCK_SIN:
+        # pitch = +-90 deg: only yaw -+ roll is defined; report roll = 0 (the matrix stays exact).
+        return 0.0, pitch, math.atan2(-r[1], r[4])
+    return math.atan2(r[7], r[8]), pitch, math.atan2(r[3], r[0])
+
+
+_GIMBAL_LOCK_SIN = 1.0 - 1e-9
+"""|sin(pitch)| above which the Euler decomposition is treated as gimbal-locked."""
