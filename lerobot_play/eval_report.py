@@ -1,0 +1,269 @@
+"""Per-task success report of a stock ``lerobot-eval`` run: a markdown table and a bar chart (PNG).
+
+``lerobot-eval`` writes ``eval_info.json`` as ``{"per_task": [{"task_group", "task_id", "metrics":
+{"successes": [bool per episode], ...}}], "per_group": {...}, "overall": {...}}``. This module turns it
+into one row per task (name, episodes, successes, success %, binomial 95% interval) plus the average
+over the evaluated tasks (18 for the full Playroom suite), and draws the rates with their intervals as
+error bars.
+
+Task names: a task's ``task_id`` indexes the Playroom task order
+(:data:`lerobot_play.envs.playroom.tasks.TASK_NAMES`) unless another list of names is given.
+
+Intervals: ``"wilson"`` (Wilson score; default) or ``"clopper_pearson"`` (exact, conservative), both
+computed here from the standard library (no SciPy).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from statistics import NormalDist
+
+INTERVALS = ("wilson", "clopper_pearson")
+"""Binomial confidence intervals the report can use."""
+
+_BISECTION_STEPS = 60
+"""Bisection steps for a Clopper-Pearson bound (2^-60: far below float resolution of a percentage)."""
+
+
+@dataclass(frozen=True)
+class TaskResult:
+    """Success counts of one evaluated task."""
+
+    task_group: str
+    task_id: int
+    name: str
+    episodes: int
+    successes: int
+
+    @property
+    def rate(self) -> float:
+        """Success fraction in [0, 1]."""
+        return self.successes / self.episodes
+
+
+def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion, as fractions in [0, 1]."""
+    _check_counts(successes, n, confidence)
+    z = NormalDist().inv_cdf(0.5 + confidence / 2)
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def _binomial_cdf(k: int, n: int, p: float) -> float:
+    """P(X <= k) for X ~ Binomial(n, p), summed in log space."""
+    if p <= 0.0:
+        return 1.0
+    if p >= 1.0:
+        return 1.0 if k >= n else 0.0
+    log_p, log_q = math.log(p), math.log1p(-p)
+    terms = [
+        math.lgamma(n + 1) - math.lgamma(i + 1) - math.lgamma(n - i + 1) + i * log_p + (n - i) * log_q
+        for i in range(k + 1)
+    ]
+    top = max(terms)
+    return min(1.0, math.exp(top) * sum(math.exp(t - top) for t in terms))
+
+
+def _bisect(fn, target: float, increasing: bool) -> float:
+    """p in [0, 1] with fn(p) = target for a monotone fn."""
+    lo, hi = 0.0, 1.0
+    for _ in range(_BISECTION_STEPS):
+        mid = (lo + hi) / 2
+        if (fn(mid) < target) == increasing:
+            lo = mid
+        else:
+            hi = mid
+    return (lo + hi) / 2
+
+
+def clopper_pearson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Exact (Clopper-Pearson) interval of a binomial proportion, as fractions in [0, 1]."""
+    _check_counts(successes, n, confidence)
+    alpha = 1 - confidence
+    # lower: P(X >= k | p) = alpha / 2, i.e. CDF(k - 1; p) = 1 - alpha / 2 (CDF decreases in p).
+    lower = (
+        0.0 if successes == 0 else _bisect(lambda p: _binomial_cdf(successes - 1, n, p), 1 - alpha / 2, False)
+    )
+    upper = 1.0 if successes == n else _bisect(lambda p: _binomial_cdf(successes, n, p), alpha / 2, False)
+    return lower, upper
+
+
+def binomial_interval(
+    successes: int, n: int, method: str = "wilson", confidence: float = 0.95
+) -> tuple[float, float]:
+    """The ``method`` interval (one of :data:`INTERVALS`) of ``successes`` out of ``n``."""
+    if method == "wilson":
+        return wilson_interval(successes, n, confidence)
+    if method == "clopper_pearson":
+        return clopper_pearson_interval(successes, n, confidence)
+    raise ValueError(f"interval must be one of {INTERVALS}, got {method!r}")
+
+
+def _check_counts(successes: int, n: int, confidence: float) -> None:
+    if n < 1 or not 0 <= successes <= n:
+        raise ValueError(f"need 0 <= successes <= n and n >= 1, got successes={successes}, n={n}")
+    if not 0 < confidence < 1:
+        raise ValueError(f"confidence must be in (0, 1), got {confidence}")
+
+
+def default_task_names() -> tuple[str, ...]:
+    """The Playroom task order that ``task_id`` indexes."""
+    from lerobot_play.envs.playroom.tasks import TASK_NAMES
+
+    return TASK_NAMES
+
+
+def load_eval_info(path: Path, task_names: Sequence[str] | None = None) -> list[TaskResult]:
+    """Per-task results of a ``lerobot-eval`` ``eval_info.json``.
+
+    Args:
+        path: the ``eval_info.json`` file.
+        task_names: names indexed by ``task_id`` (default: the Playroom tasks).
+
+    Raises:
+        ValueError: naming the entry and field when the file does not have lerobot-eval's format.
+    """
+    info = json.loads(Path(path).read_text())
+    per_task = info.get("per_task") if isinstance(info, dict) else None
+    if not isinstance(per_task, list) or not per_task:
+        raise ValueError(f"{path}: expected lerobot-eval's eval_info.json with a non-empty 'per_task' list")
+    names = tuple(default_task_names() if task_names is None else task_names)
+    results = []
+    for i, entry in enumerate(per_task):
+        successes = entry.get("metrics", {}).get("successes") if isinstance(entry, dict) else None
+        if not isinstance(successes, list) or not successes:
+            raise ValueError(f"{path}: per_task[{i}].metrics.successes must be a non-empty list of booleans")
+        task_id = entry.get("task_id")
+        if not isinstance(task_id, int) or not 0 <= task_id < len(names):
+            raise ValueError(
+                f"{path}: per_task[{i}].task_id is {task_id!r}; expected an index into the {len(names)} task names"
+            )
+        results.append(
+            TaskResult(
+                task_group=str(entry.get("task_group", "")),
+                task_id=task_id,
+                name=names[task_id],
+                episodes=len(successes),
+                successes=sum(bool(s) for s in successes),
+            )
+        )
+    return sorted(results, key=lambda r: (r.task_group, r.task_id))
+
+
+def markdown_report(results: Sequence[TaskResult], method: str = "wilson", confidence: float = 0.95) -> str:
+    """A markdown table, one row per task, then the average over the tasks."""
+    pct = round(100 * confidence)
+    label = (
+        {"wilson": "Wilson", "clopper_pearson": "Clopper-Pearson"}[method] if method in INTERVALS else method
+    )
+    rows = [
+        f"| task | id | episodes | successes | success % | {pct}% interval ({label}) |",
+        "|---|---:|---:|---:|---:|---|",
+    ]
+    for r in results:
+        lo, hi = binomial_interval(r.successes, r.episodes, method, confidence)
+        rows.append(
+            f"| {r.name} | {r.task_id} | {r.episodes} | {r.successes} | {100 * r.rate:.1f} | "
+            f"[{100 * lo:.1f}, {100 * hi:.1f}] |"
+        )
+    episodes = sum(r.episodes for r in results)
+    successes = sum(r.successes for r in results)
+    lo, hi = binomial_interval(successes, episodes, method, confidence)
+    mean = 100 * sum(r.rate for r in results) / len(results)
+    rows.append(
+        f"| **{len(results)}-task average** | | {episodes} | {successes} | **{mean:.1f}** | "
+        f"[{100 * lo:.1f}, {100 * hi:.1f}] (pooled) |"
+    )
+    notes = [
+        "",
+        f"Average: mean of the per-task success rates over {len(results)} tasks. Its interval is the "
+        f"{label} interval of the pooled successes / episodes, which is the interval of the mean when every "
+        "task ran the same number of episodes.",
+    ]
+    return "\n".join(rows + notes) + "\n"
+
+
+def write_report(
+    eval_info: Path,
+    output_dir: Path | None = None,
+    method: str = "wilson",
+    confidence: float = 0.95,
+    task_names: Sequence[str] | None = None,
+) -> tuple[Path, Path]:
+    """Write ``eval_report.md`` and ``eval_report.png`` next to ``eval_info`` (or into ``output_dir``).
+
+    Returns:
+        The paths of the markdown file and the PNG.
+    """
+    binomial_interval(1, 1, method, confidence)  # validate the method and confidence up front
+    results = load_eval_info(eval_info, task_names)
+    out = Path(output_dir) if output_dir is not None else Path(eval_info).parent
+    out.mkdir(parents=True, exist_ok=True)
+    md_path, png_path = out / "eval_report.md", out / "eval_report.png"
+    title = f"# Evaluation report\n\nSource: `{eval_info}`\n\n![per-task success]({png_path.name})\n\n"
+    md_path.write_text(title + markdown_report(results, method, confidence))
+    bars = [
+        (r.name, r.rate, *binomial_interval(r.successes, r.episodes, method, confidence)) for r in results
+    ]
+    average = sum(r.rate for r in results) / len(results)
+    title = f"success per task, {round(100 * confidence)}% {method} intervals; dashed: {len(results)}-task average"
+    draw_bar_chart(bars, average, png_path, title=title)
+    return md_path, png_path
+
+
+# ---- bar chart (Pillow: matplotlib is not a dependency of the venv) -------------------------------------
+_PLOT_HEIGHT = 300  # px: height of the 0-100 % axis
+_BAR_SLOT = 34  # px: horizontal space per task
+_MARGIN_LEFT, _MARGIN_RIGHT, _MARGIN_TOP = 48, 16, 36  # px
+_LABEL_SPACE = 130  # px: room below the axis for the rotated task names
+_BAR_COLOR, _ERR_COLOR, _GRID_COLOR, _AVG_COLOR = (76, 114, 176), (20, 20, 20), (225, 225, 225), (200, 60, 40)
+
+
+def draw_bar_chart(
+    bars: Sequence[tuple[str, float, float, float]], average: float, path: Path, title: str = ""
+) -> None:
+    """Draw (name, rate, low, high) bars (fractions in [0, 1]) with error bars to a PNG at ``path``."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    font = ImageFont.load_default()
+    title_width = int(ImageDraw.Draw(Image.new("RGB", (1, 1))).textlength(title, font=font))
+    width = max(_MARGIN_LEFT + _BAR_SLOT * len(bars), _MARGIN_LEFT + title_width) + _MARGIN_RIGHT
+    height = _MARGIN_TOP + _PLOT_HEIGHT + _LABEL_SPACE
+    image = Image.new("RGB", (width, height), "white")
+    draw = ImageDraw.Draw(image)
+    bottom = _MARGIN_TOP + _PLOT_HEIGHT
+
+    def y_of(fraction: float) -> float:
+        return bottom - fraction * _PLOT_HEIGHT
+
+    for tick in range(0, 101, 20):
+        y = y_of(tick / 100)
+        draw.line([(_MARGIN_LEFT, y), (width - _MARGIN_RIGHT, y)], fill=_GRID_COLOR)
+        draw.text((4, y - 6), f"{tick}%", fill="black", font=font)
+    draw.text((_MARGIN_LEFT, 8), title, fill="black", font=font)
+    for i, (name, rate, low, high) in enumerate(bars):
+        left = _MARGIN_LEFT + i * _BAR_SLOT + 6
+        right = left + _BAR_SLOT - 12
+        centre = (left + right) / 2
+        if rate > 0:
+            draw.rectangle([left, y_of(rate), right, bottom], fill=_BAR_COLOR)
+        draw.line([(centre, y_of(high)), (centre, y_of(low))], fill=_ERR_COLOR, width=2)
+        for y in (y_of(high), y_of(low)):
+            draw.line([(centre - 5, y), (centre + 5, y)], fill=_ERR_COLOR, width=2)
+        label = Image.new("RGB", (_LABEL_SPACE - 8, 14), "white")
+        ImageDraw.Draw(label).text((0, 1), name, fill="black", font=font)
+        rotated = label.rotate(90, expand=True)
+        image.paste(rotated, (int(centre - rotated.width / 2), bottom + 6))
+    y_avg = y_of(average)
+    for x in range(_MARGIN_LEFT, width - _MARGIN_RIGHT, 10):
+        draw.line([(x, y_avg), (min(x + 5, width - _MARGIN_RIGHT), y_avg)], fill=_AVG_COLOR, width=2)
+    draw.line([(_MARGIN_LEFT, _MARGIN_TOP), (_MARGIN_LEFT, bottom)], fill="black")
+    draw.line([(_MARGIN_LEFT, bottom), (width - _MARGIN_RIGHT, bottom)], fill="black")
+    image.save(path, format="PNG")
