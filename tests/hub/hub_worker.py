@@ -93,3 +93,16 @@ def stock_card_validate(content: str) -> str:
     except Exception as err:  # noqa: BLE001 - the error is the result
         return f"{type(err).__name__}: {err}"
     return "validated"
+
+
+@_flat
+def xet_state() -> dict[str, bool]:
+    """Whether Xet is switched off in this process, and whether hf_xet is installed."""
+    import importlib.util
+
+    from huggingface_hub import constants
+
+    return {
+        "HF_HUB_DISABLE_XET": constants.HF_HUB_DISABLE_XET,
+        "hf_xet_installed": importlib.util.find_spec("hf_xet") is not None,
+    }
