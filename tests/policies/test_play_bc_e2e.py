@@ -1,0 +1,95 @@
+"""End to end with the stock CLIs: lerobot-train a tiny Play-BC, then lerobot-eval it in the Playroom."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+
+from lerobot_play.datasets.features import OBS_ENV_STATE, OBS_STATE
+
+BIN = Path(sys.executable).parent
+CLI_TIMEOUT_S = 240
+
+
+def _run(args: list[str]) -> subprocess.CompletedProcess:
+    out = subprocess.run(args, capture_output=True, text=True, timeout=CLI_TIMEOUT_S, env=dict(os.environ))
+    assert out.returncode == 0, f"{args[0]} failed:\n{out.stdout[-3000:]}\n{out.stderr[-5000:]}"
+    return out
+
+
+@pytest.fixture(scope="module")
+def trained(play_dataset_root, tmp_path_factory) -> Path:
+    out_dir = tmp_path_factory.mktemp("train") / "out"
+    _run(
+        [
+            str(BIN / "lerobot-train"),
+            "--policy.type=play_bc",
+            "--dataset.repo_id=local/policy_test",
+            f"--dataset.root={play_dataset_root}",
+            "--dataset.video_backend=pyav",
+            "--policy.device=cpu",
+            "--policy.push_to_hub=false",
+            "--policy.rnn_hidden_size=32",
+            "--policy.rnn_num_layers=1",
+            "--policy.num_mixture_components=2",
+            "--steps=4",
+            "--batch_size=4",
+            "--num_workers=0",
+            "--save_freq=4",
+            "--log_freq=2",
+            "--env_eval_freq=0",
+            "--wandb.enable=false",
+            f"--output_dir={out_dir}",
+        ]
+    )
+    return out_dir / "checkpoints" / "last" / "pretrained_model"
+
+
+def test_lerobot_train_writes_a_loadable_checkpoint(trained):
+    from lerobot_play.policies.play_bc.modeling_play_bc import PlayBCPolicy
+
+    config = json.loads((trained / "config.json").read_text())
+    assert config["type"] == "play_bc" and config["rnn_hidden_size"] == 32
+    for name in ("model.safetensors", "policy_preprocessor.json", "policy_postprocessor.json"):
+        assert (trained / name).is_file()
+    policy = PlayBCPolicy.from_pretrained(trained)
+    policy.reset()
+    action = policy.select_action({OBS_STATE: torch.zeros(2, 8), OBS_ENV_STATE: torch.zeros(2, 11)})
+    assert action.shape == (2, 8)
+
+
+def _playroom_registered() -> bool:
+    from lerobot.envs.configs import EnvConfig
+
+    import lerobot_play  # noqa: F401
+
+    return "playroom" in EnvConfig.get_known_choices()
+
+
+def test_lerobot_eval_rolls_out_in_the_playroom(trained, tmp_path):
+    if not _playroom_registered():
+        pytest.skip("the `playroom` env is not registered in this checkout yet")
+    from lerobot.envs.configs import EnvConfig
+
+    env_cls = EnvConfig.get_choice_class("playroom")
+    task = env_cls().task_names[0]  # one task: n_episodes is per task
+    _run(
+        [
+            str(BIN / "lerobot-eval"),
+            f"--policy.path={trained}",
+            "--env.type=playroom",
+            f"--env.task={task}",
+            "--env.episode_length=8",
+            "--eval.n_episodes=1",
+            "--eval.batch_size=1",
+            "--eval.use_async_envs=false",
+            "--policy.device=cpu",
+            f"--output_dir={tmp_path / 'eval'}",
+        ]
+    )
+    info = json.loads((tmp_path / "eval" / "eval_info.json").read_text())
+    assert info["overall"]["n_episodes"] == 1
