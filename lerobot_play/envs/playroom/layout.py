@@ -62,11 +62,11 @@ SHELF_INNER_Y = (0.005, 0.295)
 """Inside of the shelf cubby along y (m)."""
 DOOR_TRAVEL = 0.28
 """Sliding-door joint range (m): 0 = fully left (closed), 0.28 = fully right (open)."""
-DOOR_HANDLE_X = 0.515
+DOOR_HANDLE_X = 0.485
 """Door handle bar centre along x (m)."""
 DOOR_HANDLE_Y_CLOSED = 0.15
 """Door handle centre along y with the door fully left (m); it moves by -door."""
-DOOR_HANDLE_Z = (0.04, 0.12)
+DOOR_HANDLE_Z = (0.065, 0.165)
 """Vertical extent of the door handle bar (m)."""
 
 # --- buttons and lights ---------------------------------------------------------------------------------
@@ -88,14 +88,14 @@ FINGER_RANGE = (0.0, 0.04)
 """Opening of each finger from the gripper centre line (m)."""
 
 # --- arm -----------------------------------------------------------------------------------------------
-HOME_ARM_QPOS = np.array([0.0, -0.3123, 0.0, -2.6651, 0.0, 2.3528, 0.0])
+HOME_ARM_QPOS = np.array([0.0, -0.4141, 0.0, -2.5842, 0.0, 2.1701, 0.0])
 """Arm joints of the ``home`` keyframe (rad): gripper pointing down at ``HOME_EE_POS``."""
 HOME_EE_POS = np.array([0.40, 0.0, 0.25])
 """End-effector position at home (m)."""
 HOME_EE_ROT = np.diag([1.0, -1.0, -1.0])
 """End-effector rotation matrix at home (world from EE): pointing down, fingers closing along world y."""
 
-WORKSPACE_LOW = np.array([0.10, -0.62, -0.06])
+WORKSPACE_LOW = np.array([0.10, -0.62, -0.095])
 """Lower corner of the box the end-effector target is clipped to (m)."""
 WORKSPACE_HIGH = np.array([0.80, 0.50, 0.50])
 """Upper corner of the box the end-effector target is clipped to (m)."""

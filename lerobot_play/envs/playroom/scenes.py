@@ -22,8 +22,10 @@ SETTLE_STEPS = 4
 """Control steps the scene is simulated after placement so contacts settle before the start snapshot."""
 _PLACEMENT_CLEARANCE = 0.0005
 """Gap left under a placed block so it starts just out of contact and settles onto its support (m)."""
-_FIXTURE_MARGIN = 0.02
-"""Keep-out margin between the block's footprint and other fixtures on the desk (m)."""
+DRAWER_BLOCK_OPENING = (0.13, 0.15)
+"""Drawer opening range when the block is placed in the drawer (m)."""
+_FINGER_CLEARANCE = 0.05
+"""Distance kept between the block centre and the drawer's front panel (m): room for an open finger."""
 
 
 def yaw_quat(yaw: float) -> np.ndarray:
@@ -55,14 +57,15 @@ def place_block_on_desk(
 
 
 def place_block_in_drawer(rng: np.random.Generator, physics: PlayroomPhysics) -> None:
-    """Open the drawer fully-ish and lay the block flat in its exposed part, long axis along x."""
-    drawer = rng.uniform(0.8 * layout.DRAWER_TRAVEL, layout.DRAWER_TRAVEL)
+    """Open the drawer (``DRAWER_BLOCK_OPENING``) and lay the block flat in its exposed part, long axis along x."""
+    drawer = rng.uniform(*DRAWER_BLOCK_OPENING)
     physics.set_fixtures(physics.door_position(), drawer)
     x0, x1 = layout.DRAWER_INNER_X
     y_lo = layout.DRAWER_INNER_Y_CLOSED[0] - drawer  # inner face of the front panel
     half_x, half_y = layout.BLOCK_HALF_SIZE[0], layout.BLOCK_HALF_SIZE[1]
-    x = rng.uniform(x0 + half_x + 0.01, x1 - half_x - 0.01)
-    y = rng.uniform(y_lo + half_y + 0.01, layout.DESK_Y[0] - half_y - 0.02)
+    x = rng.uniform(x0 + half_x + 0.01, x1 - half_x - 0.01)  # long axis along x
+    # leave room for an open finger (0.05 m from the gripper centre) on both sides of the block
+    y = rng.uniform(y_lo + _FINGER_CLEARANCE, layout.DESK_Y[0] - half_y - 0.02)
     z = layout.DRAWER_FLOOR_Z + layout.BLOCK_HALF_SIZE[2] + _PLACEMENT_CLEARANCE
     physics.set_block_pose([x, y, z], yaw_quat(float(rng.uniform(-0.15, 0.15))))
 

@@ -36,6 +36,7 @@ ON_DESK_MAX_RISE = 0.02  # m: block centre at most this far above its resting he
 ROTATE_RANGE = (math.radians(60.0), math.radians(150.0))  # rad: yaw change counted as a ~90 deg turn
 SWEEP_DISTANCE = 0.10  # m: sideways displacement of the block for sweep_left / sweep_right
 SHELF_MARGIN = 0.02  # m: block centre this far outside the shelf cubby counts as pulled out
+IN_DRAWER_MAX_Z = layout.DESK_HEIGHT - 0.04  # m: block centre below this (and over the tray) = in the drawer
 GRASP_LIFT_MIN_Z = layout.BLOCK_FLAT_Z - 0.005  # m: block centre above this = out of the drawer
 
 Predicate = Callable[[SceneState, SceneState], bool]
@@ -92,9 +93,7 @@ def _in_drawer(s: SceneState) -> bool:
     x, y, z = s.block_pos
     x0, x1 = layout.DRAWER_INNER_X
     y_back = layout.DRAWER_INNER_Y_CLOSED[1] - s.drawer
-    return bool(
-        x0 <= x <= x1 and y <= y_back and layout.DRAWER_FLOOR_Z - 0.01 <= z <= layout.DESK_HEIGHT - 0.01
-    )
+    return bool(x0 <= x <= x1 and y <= y_back and layout.DRAWER_FLOOR_Z - 0.01 <= z <= IN_DRAWER_MAX_Z)
 
 
 def _in_shelf(s: SceneState, margin: float = 0.0) -> bool:

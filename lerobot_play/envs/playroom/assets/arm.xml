@@ -22,7 +22,8 @@ worldbody. Every body, joint, geom, site and actuator is named with the prefix "
         <position kp="2000" kv="200" forcerange="-12 12"/>
       </default>
       <default class="finger">
-        <joint type="slide" range="0 0.04" armature="0.01" damping="4" frictionloss="0"/>
+        <joint type="slide" range="0 0.04" armature="0.01" damping="4" frictionloss="0" solreflimit="0.005 1"
+               solimplimit="0.95 0.99 0.001"/>
         <geom type="box" friction="1.5 0.02 0.002" condim="4" rgba="0.25 0.25 0.28 1" priority="1"/>
         <position kp="600" kv="0" ctrlrange="0 0.04" forcerange="-30 30"/>
       </default>
@@ -68,17 +69,17 @@ worldbody. Every body, joint, geom, site and actuator is named with the prefix "
                     <geom name="arm/link7_geom" type="cylinder" size="0.045 0.045" pos="0 0 0.06" class="arm_dark"/>
                     <body name="gripper/hand" pos="0 0 0.107" gravcomp="1">
                       <inertial pos="0 0 0.03" mass="0.73" diaginertia="0.0025 0.0003 0.0024"/>
-                      <geom name="gripper/palm" type="box" size="0.025 0.095 0.03" pos="0 0 0.03"/>
-                      <site name="gripper/ee" pos="0 0 0.09" size="0.006" rgba="1 0.5 0 1" group="4"/>
+                      <geom name="gripper/palm" type="box" size="0.025 0.065 0.03" pos="0 0 0.03"/>
+                      <site name="gripper/ee" pos="0 0 0.15" size="0.006" rgba="1 0.5 0 1" group="4"/>
                       <body name="gripper/left_finger" pos="0 0 0.0" gravcomp="1">
-                        <inertial pos="0 0.005 0.085" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
+                        <inertial pos="0 0.005 0.11" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
                         <joint name="gripper/left_finger_joint" axis="0 1 0" class="finger"/>
-                        <geom name="gripper/left_pad" size="0.012 0.005 0.025" pos="0 0.005 0.085" class="finger"/>
+                        <geom name="gripper/left_pad" size="0.012 0.005 0.0525" pos="0 0.005 0.1125" class="finger"/>
                       </body>
                       <body name="gripper/right_finger" pos="0 0 0.0" gravcomp="1">
-                        <inertial pos="0 -0.005 0.085" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
+                        <inertial pos="0 -0.005 0.11" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
                         <joint name="gripper/right_finger_joint" axis="0 -1 0" class="finger"/>
-                        <geom name="gripper/right_pad" size="0.012 0.005 0.025" pos="0 -0.005 0.085" class="finger"/>
+                        <geom name="gripper/right_pad" size="0.012 0.005 0.0525" pos="0 -0.005 0.1125" class="finger"/>
                       </body>
                     </body>
                   </body>

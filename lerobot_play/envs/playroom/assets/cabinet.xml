@@ -13,10 +13,10 @@ with a vertical bar handle the closed fingers can push sideways. -->
       <joint name="door/joint" type="slide" axis="0 -1 0" range="0 0.28" damping="8" frictionloss="0.3"
              armature="0.2"/>
       <geom name="door/panel" type="box" size="0.005 0.14 0.065" class="fixture_moving" rgba="0.55 0.75 0.85 1"/>
-      <geom name="door/handle" type="box" size="0.006 0.01 0.04" pos="-0.035 0 0.005" class="handle"/>
-      <geom name="door/handle_post_a" type="box" size="0.015 0.005 0.005" pos="-0.02 0 0.04" class="handle"/>
-      <geom name="door/handle_post_b" type="box" size="0.015 0.005 0.005" pos="-0.02 0 -0.03" class="handle"/>
-      <site name="door/handle_site" pos="-0.035 0 0.005" size="0.005" group="4"/>
+      <geom name="door/handle" type="box" size="0.006 0.01 0.05" pos="-0.065 0 0.04" class="handle"/>
+      <geom name="door/handle_post_a" type="box" size="0.0275 0.005 0.005" pos="-0.0325 0 0.0" class="handle"/>
+      <geom name="door/handle_post_b" type="box" size="0.0275 0.005 0.005" pos="-0.0325 0 0.06" class="handle"/>
+      <site name="door/handle_site" pos="-0.065 0 0.04" size="0.005" group="4"/>
     </body>
   </worldbody>
 </mujoco>

@@ -74,8 +74,8 @@ everything collides with the scene (conaffinity 1). -->
   <keyframe>
     <!-- arm: gripper pointing down at (0.40, 0, 0.25), fingers open; block flat in front; all fixtures at 0 -->
     <key name="home"
-         qpos="0 -0.3123 0 -2.6651 0 2.3528 0  0.04 0.04  0.40 -0.12 0.025 1 0 0 0  0 0 0  0 0"
-         ctrl="0 -0.3123 0 -2.6651 0 2.3528 0  0.04 0.04"/>
+         qpos="0 -0.4141 0 -2.5842 0 2.1701 0  0.04 0.04  0.40 -0.12 0.025 1 0 0 0  0 0 0  0 0"
+         ctrl="0 -0.4141 0 -2.5842 0 2.1701 0  0.04 0.04"/>
   </keyframe>
 
   <sensor>
