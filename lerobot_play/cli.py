@@ -15,6 +15,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "demo": ("lerobot_play.scripts.demo", "the small end-to-end CPU demo (the README's main command)"),
     "eval-report": ("lerobot_play.scripts.eval_report", "per-task success table + bar chart of a lerobot-eval run"),
     "hub": ("lerobot_play.scripts.hub", "push/pull datasets and policy checkpoints to the Hub or a Hub mirror"),
+    "record": ("lerobot_play.scripts.record", "record play (scripted operator or keyboard) as a crash-safe LeRobotDataset"),
 }
 
 

@@ -36,6 +36,10 @@ YAW_TREMOR_SIGMA = 0.004
 """Stationary standard deviation of the yaw tremor (rad per step)."""
 ARRIVE_TOL = 0.012
 """End-effector distance to a goal that counts as arrived (m)."""
+STALL_STEPS = 15
+"""A move that made less than ``STALL_DIST`` progress over this many steps is over (blocked)."""
+STALL_DIST = 0.004
+"""See ``STALL_STEPS`` (m)."""
 YAW_RATE = 1.2
 """Default gripper yaw rate (rad/s)."""
 FINGER_RATE = 0.1
@@ -142,7 +146,7 @@ class Hand:
         yaw: float | None = None,
         fingers: float | None = None,
         tol: float = ARRIVE_TOL,
-        max_s: float = 6.0,
+        max_s: float = 4.0,
         tremor: float = 1.0,
     ) -> Motion:
         """Move the end effector to ``goal`` (m) at peak ``speed`` (m/s) with a smooth speed profile.
@@ -154,12 +158,19 @@ class Hand:
         start_dist = max(float(np.linalg.norm(goal - self.target)), 1e-6)
         accel_s = 0.15 + 0.25 * self.rng.random()  # how long this person takes to get up to speed
         t = 0.0
+        history: list[np.ndarray] = []
         while t < max_s:
             err = goal - self.target
             dist = float(np.linalg.norm(err))
             yaw_ok = yaw is None or abs(wrap_angle(yaw - self.yaw)) < 0.05
             if float(np.linalg.norm(goal - self.ee)) < tol and yaw_ok and dist < tol:
                 return
+            history.append(self.ee.copy())
+            stalled = len(history) > STALL_STEPS and (
+                float(np.linalg.norm(history[-1] - history[-1 - STALL_STEPS])) < STALL_DIST
+            )
+            if stalled and yaw_ok:
+                return  # blocked by contact (or arrived within the leash): stop pushing
             ramp_up = min(1.0, (t + DT) / accel_s)
             ramp_down = min(1.0, np.sqrt(dist / (0.35 * start_dist + 0.02)))  # slow down on approach
             step = min(speed * DT * ramp_up * ramp_down, dist)

@@ -10,7 +10,7 @@ Usage::
 
     op = PlayOperator(seed=0)
     op.reset(agent_pos, environment_state)
-    action = op.act(agent_pos, environment_state)   # every step; op.at_boundary between behaviours
+    action = op.act(agent_pos, environment_state)   # every step; op.new_behaviour marks boundaries
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ import numpy as np
 
 from lerobot_play.envs.playroom import layout
 from lerobot_play.envs.playroom.state import SceneState
+from lerobot_play.envs.playroom.tasks import achieved_tasks
 from lerobot_play.operators import free_play as fp
 from lerobot_play.operators import skills as sk
 from lerobot_play.operators.motion import Hand
@@ -33,8 +34,10 @@ PRODUCER = "play_operator/v1"
 ABANDON_PROB = 0.08
 """Chance that a task attempt is abandoned part way (a partial attempt)."""
 RETRY_PROB = 0.6
-"""Chance that an abandoned or failed attempt is retried right away."""
-MAX_BEHAVIOUR_S = 15.0
+"""Chance that an abandoned attempt is retried right away."""
+FAILURE_DISCOUNT = 0.35
+"""Choice-weight factor per consecutive failed attempt of a behaviour (frustration: try something else)."""
+MAX_BEHAVIOUR_S = 10.0
 """A behaviour that runs longer than this is cut off (s)."""
 _FPS = 30
 
@@ -77,6 +80,8 @@ class PlayOperator:
     _budget: int = 0
     _retry: _Option | None = None
     _last: _Option | None = None
+    _fails: Counter = field(default_factory=Counter)
+    _behaviour_start: SceneState | None = None
 
     def __post_init__(self) -> None:
         self.rng = np.random.default_rng(self.seed)
@@ -90,9 +95,9 @@ class PlayOperator:
         self._gen, self._retry, self.behaviour = None, None, "idle"
 
     @property
-    def at_boundary(self) -> bool:
-        """True between behaviours: a natural place to cut an episode."""
-        return self._gen is None
+    def new_behaviour(self) -> bool:
+        """True when the last action was the first of a new behaviour: a natural place to cut an episode."""
+        return self._steps_in_behaviour == 1
 
     def act(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> np.ndarray:
         """The 8-D action for this step (float32, within the action bounds)."""
@@ -123,6 +128,7 @@ class PlayOperator:
         self.started[option.name] += 1
         self._last = option
         self._gen = option.make(self.ctx)
+        self._behaviour_start = self.ctx.scene
         self._steps_in_behaviour = 0
         full = int(MAX_BEHAVIOUR_S * _FPS)
         abandon = option.is_task and self.rng.random() < ABANDON_PROB
@@ -130,6 +136,11 @@ class PlayOperator:
 
     def _finish(self, abandoned: bool) -> None:
         self._gen = None
+        if self._last is not None and self._last.is_task:
+            if achieved_tasks(self._behaviour_start, self.ctx.scene):
+                self._fails.clear()  # the scene changed: everything is worth trying again
+            else:
+                self._fails[self._last.name] += 1
         if abandoned and self._last is not None and self.rng.random() < RETRY_PROB:
             self._retry = self._last
 
@@ -138,7 +149,7 @@ class PlayOperator:
             option, self._retry = self._retry, None
             return option
         options = [o for o in self._options() if o.weight > 0]
-        weights = np.array([o.weight for o in options])
+        weights = np.array([o.weight * FAILURE_DISCOUNT ** self._fails[o.name] for o in options])
         return options[int(self.rng.choice(len(options), p=weights / weights.sum()))]
 
     def _options(self) -> list[_Option]:

@@ -30,13 +30,19 @@ OPEN = 0.038
 """Finger opening for grasping (m, each finger; the block is 0.05 m wide)."""
 CLOSED = 0.0
 """Closed fingers (m)."""
-HOLDING_MIN_OPENING = 0.012
-"""Finger opening above which closed fingers are taken to be holding the block (m)."""
+HOLD_WIDTH = (0.03, 0.07)
+"""Sum of the finger openings when squeezing the 0.05 m block (m)."""
+
+DOOR_PUSH_BELOW_TOP = 0.045
+"""End-effector height below the door handle's top when pushing it: the pads press the bar's upper part,
+the palm stays above the handle's upper post (m)."""
+DRAWER_DROP_Z = -0.025
+"""End-effector height when letting go of the block in the drawer (palm above the drawer walls) (m)."""
 
 Motion = Iterator[np.ndarray]
 
 
-def _speed(ctx: OperatorContext, lo: float = 0.12, hi: float = 0.32) -> float:
+def _speed(ctx: OperatorContext, lo: float = 0.15, hi: float = 0.42) -> float:
     """A per-attempt peak speed (m/s), skewed towards the unhurried end."""
     return lo + (hi - lo) * ctx.rng.beta(2.0, 3.0)
 
@@ -59,14 +65,13 @@ def travel(ctx: OperatorContext, point: np.ndarray, speed: float, z: float = TRA
 
 
 def holding(ctx: OperatorContext) -> bool:
-    """Whether the gripper holds the block: fingers closed on something near the grasp point."""
+    """Whether the gripper holds the block: fingers squeezing (target inside the actual opening) on
+    something as wide as the block, next to the grasp point."""
     s = ctx.scene
     near = float(np.linalg.norm(s.block_pos - s.ee_pos)) < 0.06
-    return (
-        near
-        and float(np.mean(ctx.hand.finger_target)) < 0.01
-        and float(s.fingers.mean()) > HOLDING_MIN_OPENING
-    )
+    squeezing = bool(np.all(ctx.hand.finger_target < s.fingers - 0.004))
+    width = float(s.fingers.sum())
+    return near and squeezing and HOLD_WIDTH[0] <= width <= HOLD_WIDTH[1]
 
 
 def grasp_yaw(ctx: OperatorContext) -> float:
@@ -131,7 +136,7 @@ def move_door(ctx: OperatorContext, position: float) -> Motion:
     handle_y = layout.DOOR_HANDLE_Y_CLOSED - ctx.scene.door
     side = 1.0 if position > ctx.scene.door else -1.0  # opening moves the door to -y: push from +y
     offset = side * ctx.rng.uniform(0.028, 0.04)
-    z = 0.095 + ctx.rng.uniform(-0.005, 0.01)  # pads on the bar's upper half, palm above the upper post
+    z = layout.DOOR_HANDLE_Z[1] - DOOR_PUSH_BELOW_TOP + ctx.rng.uniform(-0.005, 0.008)
     x = layout.DOOR_HANDLE_X + ctx.rng.uniform(-0.006, 0.004)
     speed = _speed(ctx)
     yield from travel(ctx, _xyz(x, handle_y + offset, z), speed, z=0.2, fingers=CLOSED, yaw=0.0, tol=0.01)
@@ -158,6 +163,8 @@ def grasp(ctx: OperatorContext, lift_to: float | None = None) -> Motion:
     along = s.block_rotation()[:, 0] * (0.0 if upright else ctx.rng.uniform(-0.02, 0.02))
     z_grip = s.block_pos[2] + (0.02 if upright else 0.004) + ctx.rng.uniform(-0.004, 0.006)
     point = _xyz(*(s.block_pos[:2] + along[:2] + _jitter(ctx, 0.004, 2)), z_grip)
+    if s.block_pos[2] < layout.DESK_HEIGHT - 0.02:  # in the drawer: centre the palm between its walls
+        point[0] = np.clip(point[0], layout.DRAWER_HANDLE_X - 0.01, layout.DRAWER_HANDLE_X + 0.01)
     yaw = grasp_yaw(ctx)
     speed = _speed(ctx)
     clearance = SHELF_TRAVEL_Z if s.block_pos[2] > layout.CABINET_TOP_Z - 0.01 else TRAVEL_Z
@@ -165,6 +172,8 @@ def grasp(ctx: OperatorContext, lift_to: float | None = None) -> Motion:
     yield from ctx.hand.move_to(point, speed * 0.4, fingers=OPEN, yaw=yaw, tol=0.006, max_s=2.5)
     yield from ctx.hand.fingers(CLOSED, rate=ctx.rng.uniform(0.06, 0.12), settle_s=ctx.rng.uniform(0.1, 0.3))
     lift = lift_to if lift_to is not None else ctx.rng.uniform(0.12, 0.26)
+    if clearance == SHELF_TRAVEL_Z:  # out of the cubby before anything else
+        lift = SHELF_TRAVEL_Z
     yield from ctx.hand.move_to(_xyz(*ctx.hand.ee[:2], max(lift, point[2] + 0.1)), speed * 0.7, tol=0.02)
 
 
@@ -215,11 +224,12 @@ def put_into_shelf(ctx: OperatorContext) -> Motion:
 
 
 def drop_into_drawer(ctx: OperatorContext) -> Motion:
-    """Carry the held block over the open drawer and drop it in."""
-    x = ctx.rng.uniform(0.24, 0.32)
-    y = layout.DRAWER_INNER_Y_CLOSED[0] + 0.08 - ctx.scene.drawer
-    yield from travel(ctx, _xyz(x, y, 0.06), _speed(ctx), z=0.16, yaw=0.0, tol=0.015, max_s=3.0)
-    yield from release(ctx, retreat=0.12)
+    """Lower the held block into the open drawer, long axis along y (so it can be grasped there again)."""
+    x = layout.DRAWER_HANDLE_X + ctx.rng.uniform(-0.008, 0.008)
+    y = float(np.mean(layout.DRAWER_INNER_Y_CLOSED)) - ctx.scene.drawer + ctx.rng.uniform(-0.01, 0.01)
+    yaw = min((np.pi / 2, -np.pi / 2), key=lambda c: abs(wrap_angle(c - ctx.hand.yaw)))
+    yield from travel(ctx, _xyz(x, y, DRAWER_DROP_Z), _speed(ctx), z=0.16, yaw=yaw, tol=0.012, max_s=3.0)
+    yield from release(ctx, retreat=0.14)
 
 
 def stand_up(ctx: OperatorContext) -> Motion:

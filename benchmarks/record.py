@@ -1,0 +1,155 @@
+"""Benchmark: headless play recording speed (scripted operator -> crash-safe LeRobotDataset, no video).
+
+Measures, in one run, on one core (the process is pinned to one CPU):
+
+1. ``record``: ``record_play`` into a fresh dataset (operator + env + writer + per-episode atomic commit);
+2. ``baseline``: the same operator and env steps with the same seed, writing nothing;
+3. the per-episode writer costs on synthetic 1800-frame episodes: stock ``save_episode`` (with LeRobot's
+   per-frame ``embed_images`` pass) vs ours, and the crash-safety commit (close shards + snapshot + swap).
+
+Prints frames/s for each, the ratio record/baseline, and as its LAST line
+``realtime_factor=<simulated seconds per wall second>`` of the recording (1).
+
+Usage: ``.venv/bin/python benchmarks/record.py [--minutes=3] [--episode_seconds=60] [--seed=0]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from lerobot_play.datasets import features as F
+from lerobot_play.datasets.human_play import make_play_env, record_play, stream_seed
+from lerobot_play.datasets.writer import PlayDatasetWriter, _sealed_save, play_features
+from lerobot_play.operators.play_operator import PlayOperator
+
+SYNTHETIC_FRAMES = 1800  # one 60 s episode
+
+
+def _clock() -> tuple[float, float]:
+    return time.perf_counter(), time.process_time()
+
+
+def bench_record(root: Path, frames: int, episode_frames: int, seed: int) -> tuple[float, float, int]:
+    env = make_play_env()
+    w0, c0 = _clock()
+    with PlayDatasetWriter(root, producer="bench") as writer:
+        stats = record_play(writer, frames, episode_frames, seed, env=env)
+    w1, c1 = _clock()
+    return w1 - w0, c1 - c0, stats.frames
+
+
+def bench_baseline(frames: int, seed: int) -> tuple[float, float]:
+    env = make_play_env()
+    op = PlayOperator(seed=stream_seed(seed, 0))
+    obs, _ = env.reset(seed=int(np.random.default_rng(stream_seed(seed, 0)).integers(2**31)))
+    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    w0, c0 = _clock()
+    for _ in range(frames):
+        action = op.act(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+        obs, _, terminated, _, _ = env.step(action)
+        if terminated:
+            obs, _ = env.reset()
+            op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    w1, c1 = _clock()
+    return w1 - w0, c1 - c0
+
+
+def _fill(ds_or_writer, rng: np.random.Generator, writer_api: bool) -> None:
+    for _ in range(SYNTHETIC_FRAMES):
+        s, e, a = rng.random(F.STATE_DIM), rng.random(F.ENV_DIM), rng.random(F.ACTION_DIM) * 0.01
+        if writer_api:
+            ds_or_writer.add_frame(s, e, a)
+        else:
+            ds_or_writer.add_frame(
+                {
+                    F.OBS_STATE: s.astype(np.float32),
+                    F.OBS_ENV_STATE: e.astype(np.float32),
+                    F.ACTION: a.astype(np.float32),
+                    F.SOURCE_KEY: "human",
+                    "episode_seed": np.array([0]),
+                    "producer": "bench",
+                    "task": "play",
+                }
+            )
+
+
+def bench_writer_paths(tmp: Path, episodes: int = 3) -> dict[str, float]:
+    """Seconds per 1800-frame episode: stock save_episode, ours (no embed), full crash-safe commit."""
+    from lerobot.datasets import LeRobotDataset
+
+    rng = np.random.default_rng(0)
+    out: dict[str, float] = {}
+    ds = LeRobotDataset.create("local/s", F.FPS, play_features(), root=tmp / "stock", use_videos=False)
+    for name, sealed in (("stock_save_episode_s", False), ("save_episode_no_embed_s", True)):
+        times = []
+        for _ in range(episodes):
+            _fill(ds, rng, writer_api=False)
+            t = time.perf_counter()
+            if sealed:
+                with _sealed_save(ds):
+                    ds.save_episode()
+            else:
+                ds.save_episode()
+            times.append(time.perf_counter() - t)
+        out[name] = float(np.median(times))
+    ds.finalize()
+    times = []
+    with PlayDatasetWriter(tmp / "ours", producer="bench") as writer:
+        for ep in range(episodes):
+            writer.start_episode(seed=ep)
+            _fill(writer, rng, writer_api=True)
+            t = time.perf_counter()
+            writer.save_episode()
+            times.append(time.perf_counter() - t)
+    out["crash_safe_commit_s"] = float(np.median(times))
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--minutes", type=float, default=3.0)
+    parser.add_argument("--episode_seconds", type=float, default=60.0)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--cpu", type=int, default=None, help="CPU to pin to (default: the first allowed)")
+    args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):
+        cpu = args.cpu if args.cpu is not None else min(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {cpu})
+    frames = int(args.minutes * 60 * F.FPS)
+    tmp = Path(tempfile.mkdtemp(prefix="bench_record_"))
+    try:
+        paths = bench_writer_paths(tmp)
+        base_wall, base_cpu = bench_baseline(frames, args.seed)
+        rec_wall, rec_cpu, rec_frames = bench_record(
+            tmp / "play", frames, int(args.episode_seconds * F.FPS), args.seed
+        )
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(
+        f"config: {args.minutes} min of play, {args.episode_seconds} s episodes, seed {args.seed}, no video, 1 core"
+    )
+    print(f"load average (1 min) during the run: {load:.2f}")
+    for name, value in paths.items():
+        print(f"writer per {SYNTHETIC_FRAMES}-frame episode: {name}={value:.3f}")
+    print(f"embed_images_speedup={paths['stock_save_episode_s'] / paths['save_episode_no_embed_s']:.1f}")
+    print(
+        f"baseline (operator + env, no writing): {frames / base_wall:.0f} frames/s wall, {frames / base_cpu:.0f} /s cpu"
+    )
+    print(
+        f"record (operator + env + writer):      {rec_frames / rec_wall:.0f} frames/s wall, {rec_frames / rec_cpu:.0f} /s cpu"
+    )
+    print(f"record_vs_baseline_throughput={(rec_frames / rec_wall) / (frames / base_wall):.3f}")
+    print(f"realtime_factor_cpu={rec_frames / F.FPS / rec_cpu:.1f}")
+    print(f"realtime_factor={rec_frames / F.FPS / rec_wall:.1f}")
+
+
+if __name__ == "__main__":
+    main()

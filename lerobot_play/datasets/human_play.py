@@ -1,0 +1,147 @@
+"""Record play (the scripted operator, or any action source) into a play dataset, far faster than real time.
+
+The scene runs continuously: behaviours chain without resets, and episodes are cut at the first behaviour
+boundary after ``episode_seconds`` (hard cap: ``episode_seconds + MAX_OVERRUN_S``). The scene is reset
+only when the physics becomes unstable (that episode is discarded) or when the block has not moved for
+``STUCK_S`` (the operator cannot reach it, e.g. wedged in the drawer: a person would tidy up).
+
+Seeds: the run's ``seed`` and the number of episodes already in the dataset (non-zero when resuming)
+make one ``numpy.random.SeedSequence``; its first word seeds the operator and the env's scene resets and
+is stored per frame as ``episode_seed``. Re-running with the same seed reproduces the same data; a
+resumed run continues with new data instead of repeating the old.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lerobot_play.datasets import features as F
+from lerobot_play.datasets.writer import PlayDatasetWriter
+
+logger = logging.getLogger(__name__)
+
+MAX_OVERRUN_S = 15.0
+"""An episode ends at most this long after ``episode_seconds`` even mid-behaviour (s)."""
+STUCK_S = 45.0
+"""Reset the scene when the block has not moved for this long (s)."""
+STUCK_DIST = 0.01
+"""Block displacement that counts as moving (m)."""
+
+
+@dataclass
+class RecordStats:
+    """What a recording produced."""
+
+    episodes: int = 0
+    frames: int = 0
+    discarded_frames: int = 0
+    resets: int = 0
+    behaviours: dict[str, int] = field(default_factory=dict)
+
+
+def stream_seed(seed: int, first_episode: int) -> int:
+    """The seed of a recording stream that starts at episode ``first_episode`` of a dataset."""
+    return int(np.random.SeedSequence([int(seed), int(first_episode)]).generate_state(1)[0])
+
+
+def make_play_env(cameras: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)):
+    """A free-play Playroom (no task, no time limit) that keeps running through successes."""
+    from lerobot_play.envs.playroom.env import PlayroomEnv
+    from lerobot_play.envs.playroom.physics import CAMERAS
+
+    return PlayroomEnv(
+        task=None,
+        obs_type="pixels_state" if cameras else "state",
+        max_episode_steps=2**31 - 1,
+        cameras=tuple(cameras) or CAMERAS[:1],
+        image_size=tuple(image_size),
+        terminate_on_success=False,
+    )
+
+
+def record_play(
+    writer: PlayDatasetWriter,
+    total_frames: int,
+    episode_frames: int,
+    seed: int,
+    env=None,
+    operator_factory: Callable[[int], object] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> RecordStats:
+    """Record ``total_frames`` committed frames of operator play into ``writer``.
+
+    Args:
+        writer: an open :class:`PlayDatasetWriter` (its cameras decide whether images are stored).
+        total_frames: frames to commit in this run (whole episodes; the last one may be shorter).
+        episode_frames: target episode length (frames); cut at the next behaviour boundary.
+        seed: the run seed (see the module docstring).
+        env: a free-play env (default :func:`make_play_env` with the writer's cameras).
+        operator_factory: ``seed -> operator`` with ``reset(agent_pos, env_state)``, ``act(...)`` and
+            ``new_behaviour`` (True when the last action started a new behaviour) (default :class:`~lerobot_play.operators.play_operator.PlayOperator`).
+        progress: called with the number of frames stepped since the last call.
+    """
+    if total_frames < 1 or episode_frames < 1:
+        raise ValueError(f"total_frames={total_frames} and episode_frames={episode_frames} must be >= 1")
+    if operator_factory is None:
+        from lerobot_play.operators.play_operator import PlayOperator
+
+        operator_factory = lambda s: PlayOperator(seed=s)  # noqa: E731
+    env = env if env is not None else make_play_env(writer.camera_names)
+    sseed = stream_seed(seed, writer.num_episodes)
+    operator = operator_factory(sseed)
+    stats = RecordStats()
+    rng = np.random.default_rng(sseed)
+    obs = _reset(env, operator, int(rng.integers(2**31)))
+    hard_cap = episode_frames + int(MAX_OVERRUN_S * F.FPS)
+    still_since, anchor = 0, obs[F.ENV_KEY_ENV_STATE][:3].copy()
+    action = None  # computed but not yet applied: it opens the next episode when a cut falls before it
+    while stats.frames < total_frames:
+        want = min(episode_frames, total_frames - stats.frames)
+        writer.start_episode(seed=sseed)
+        n, unstable = 0, False
+        while True:
+            state, env_state = obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]
+            if action is None:
+                action = operator.act(state, env_state)
+            if n >= want and (operator.new_behaviour or n >= hard_cap):
+                break  # a natural boundary: this action starts a new behaviour (and the next episode)
+            writer.add_frame(state, env_state, action, obs.get(F.ENV_KEY_PIXELS))
+            obs, _, terminated, _, info = env.step(action)
+            action = None
+            n += 1
+            if np.linalg.norm(obs[F.ENV_KEY_ENV_STATE][:3] - anchor) > STUCK_DIST:
+                still_since, anchor = 0, obs[F.ENV_KEY_ENV_STATE][:3].copy()
+            else:
+                still_since += 1
+            if terminated:
+                unstable = True
+                logger.warning(
+                    "physics unstable (%s): discarding a %d-frame episode", info["unstable_reason"], n
+                )
+                break
+        if progress is not None:
+            progress(n)
+        if unstable:
+            writer.discard_episode()
+            stats.discarded_frames += n
+        else:
+            writer.save_episode()
+            stats.episodes += 1
+            stats.frames += n
+        if unstable or still_since > STUCK_S * F.FPS:
+            obs = _reset(env, operator, int(rng.integers(2**31)))
+            action = None
+            stats.resets += 1
+            still_since, anchor = 0, obs[F.ENV_KEY_ENV_STATE][:3].copy()
+    stats.behaviours = dict(getattr(operator, "started", {}))
+    return stats
+
+
+def _reset(env, operator, env_seed: int) -> dict:
+    obs, _ = env.reset(seed=env_seed)
+    operator.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    return obs

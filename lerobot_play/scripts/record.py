@@ -1,0 +1,153 @@
+"""``lerobot-play record --output_dir=DIR [--minutes=32] [--seed=0] ...``: record play as a LeRobotDataset.
+
+Examples::
+
+    lerobot-play record --output_dir=data/human_play --minutes=32 --seed=0            # scripted operator
+    lerobot-play record --output_dir=data/human_play --minutes=8 --resume=true        # append 8 more minutes
+    lerobot-play record --output_dir=data/play_cams --minutes=2 --cameras='[side]'    # + side-camera video
+    lerobot-play record --output_dir=data/my_play --operator=keyboard                 # a person, MuJoCo viewer
+
+The scripted operator runs headless and far faster than real time; the keyboard operator runs in real
+time in a MuJoCo viewer window (``docs/play_data.md`` lists the keys). Both write through the crash-safe
+:class:`~lerobot_play.datasets.writer.PlayDatasetWriter`: Ctrl-C keeps every completed episode.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+import time
+from dataclasses import dataclass, field
+
+import draccus
+
+from lerobot_play.datasets import features as F
+
+OPERATORS = ("scripted", "keyboard")
+
+
+@dataclass
+class RecordConfig:
+    """Flags of ``lerobot-play record``.
+
+    Args:
+        output_dir: dataset directory (``--dataset.root`` for stock LeRobot tools).
+        minutes: play to record in this run (simulated minutes; scripted operator only).
+        seed: run seed (operator choices and scene resets); see ``datasets/human_play.py``.
+        episode_seconds: target episode length; episodes end at the next behaviour boundary.
+        resume: append to an existing dataset at ``output_dir`` (false: refuse to touch it).
+        cameras: cameras to record as video (``observation.images.<cam>``), e.g. ``[side]``; none by default.
+        image_size: camera image height and width (pixels).
+        operator: ``scripted`` (the stochastic play operator) or ``keyboard`` (a person, MuJoCo viewer).
+        repo_id: LeRobot repo id stored in the dataset (a label when ``output_dir`` is given).
+        source: ``source`` column value (``human`` for human or scripted-human play).
+    """
+
+    output_dir: str = ""
+    minutes: float = 32.0
+    seed: int = 0
+    episode_seconds: float = 60.0
+    resume: bool = False
+    cameras: list[str] = field(default_factory=list)
+    image_size: int = 128
+    operator: str = "scripted"
+    repo_id: str = "local/human_play"
+    source: str = "human"
+
+    def __post_init__(self) -> None:
+        if not self.output_dir:
+            raise ValueError("output_dir='' : expected a directory, e.g. --output_dir=data/human_play")
+        if not self.minutes > 0:
+            raise ValueError(f"minutes={self.minutes}: expected > 0")
+        if not self.episode_seconds >= 1:
+            raise ValueError(f"episode_seconds={self.episode_seconds}: expected >= 1")
+        if self.operator not in OPERATORS:
+            raise ValueError(f"operator={self.operator!r}: expected one of {OPERATORS}")
+        if self.source not in F.SOURCES:
+            raise ValueError(f"source={self.source!r}: expected one of {F.SOURCES}")
+        if not 16 <= self.image_size <= 480:
+            raise ValueError(f"image_size={self.image_size}: expected 16..480")
+        from lerobot_play.envs.playroom.physics import CAMERAS
+
+        for cam in self.cameras:
+            if cam not in CAMERAS:
+                raise ValueError(
+                    f"cameras: {cam!r} is not a Playroom camera; expected some of {list(CAMERAS)}"
+                )
+
+
+def run(cfg: RecordConfig) -> None:
+    """Record according to ``cfg`` and print a summary."""
+    from lerobot_play.datasets.writer import PlayDatasetWriter
+
+    producer = "keyboard_teleop/v1" if cfg.operator == "keyboard" else _scripted_producer()
+    size = (cfg.image_size, cfg.image_size)
+    with PlayDatasetWriter(
+        cfg.output_dir,
+        cfg.repo_id,
+        source=cfg.source,
+        producer=producer,
+        camera_names=tuple(cfg.cameras),
+        image_size=size,
+        resume=cfg.resume,
+    ) as writer:
+        before = writer.num_episodes
+        start = time.perf_counter()
+        try:
+            if cfg.operator == "keyboard":
+                from lerobot_play.teleoperators.viewer_teleop import record_keyboard_play
+
+                record_keyboard_play(writer, seed=cfg.seed, image_size=size)
+            else:
+                _record_scripted(cfg, writer, size)
+        except KeyboardInterrupt:
+            print(f"\ninterrupted: the episode in progress was dropped; {writer.num_episodes} episodes kept")
+        wall = time.perf_counter() - start
+        frames = writer.num_frames
+        print(
+            f"{cfg.output_dir}: {writer.num_episodes} episodes ({writer.num_episodes - before} new), "
+            f"{frames} frames = {frames / F.FPS / 60:.1f} min of play; this run took {wall:.1f} s"
+        )
+
+
+def _scripted_producer() -> str:
+    from lerobot_play.operators.play_operator import PRODUCER
+
+    return PRODUCER
+
+
+def _record_scripted(cfg: RecordConfig, writer, size: tuple[int, int]) -> None:
+    from tqdm import tqdm
+
+    from lerobot_play.datasets.human_play import make_play_env, record_play
+
+    total = int(round(cfg.minutes * 60 * F.FPS))
+    env = make_play_env(tuple(cfg.cameras), size)
+    with tqdm(total=total, unit="frame", desc="recording play", smoothing=0.1) as bar:
+        stats = record_play(
+            writer,
+            total_frames=total,
+            episode_frames=int(round(cfg.episode_seconds * F.FPS)),
+            seed=cfg.seed,
+            env=env,
+            progress=bar.update,
+        )
+    env.close()
+    print(
+        f"committed {stats.episodes} episodes / {stats.frames} frames; discarded {stats.discarded_frames} "
+        f"frames (physics instability); scene resets: {stats.resets}"
+    )
+
+
+def main(argv: list[str]) -> None:
+    """Parse ``--key=value`` flags and record."""
+    if not logging.getLogger().handlers:
+        logging.basicConfig(level=logging.WARNING, format="%(asctime)s %(levelname)s %(message)s")
+    try:
+        cfg = draccus.parse(config_class=RecordConfig, args=argv)
+    except ValueError as err:
+        sys.exit(f"lerobot-play record: {err}")
+    try:
+        run(cfg)
+    except (FileExistsError, ValueError, RuntimeError) as err:
+        sys.exit(f"lerobot-play record: {err}")
