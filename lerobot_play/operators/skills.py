@@ -20,8 +20,8 @@ from lerobot_play.operators.motion import wrap_angle
 if TYPE_CHECKING:
     from lerobot_play.operators.play_operator import OperatorContext
 
-FINGERTIP_BELOW_EE = 0.02
-"""The finger pads reach this far below the end-effector point when pointing down (m)."""
+FINGERTIP_BELOW_EE = 0.015
+"""The finger pads reach this far below the end-effector point when pointing down (m; assets/arm.xml)."""
 TRAVEL_Z = 0.22
 """Height for moves across the desk (m): clears the buttons, the cabinet top and the door."""
 SHELF_TRAVEL_Z = 0.30

@@ -1,0 +1,36 @@
+"""Config of the simulated Playroom robot for stock ``lerobot-record`` (``--robot.type=playroom_sim``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from lerobot.robots.config import RobotConfig
+
+
+@RobotConfig.register_subclass("playroom_sim")
+@dataclass(kw_only=True)
+class PlayroomSimConfig(RobotConfig):
+    """The Playroom MuJoCo sim as a LeRobot ``Robot``.
+
+    Args:
+        seed: seed of the first scene (and of every auto-reset scene, in sequence).
+        auto_reset_steps: reset the scene every this many ``send_action`` calls (the Robot API has no
+            reset hook); 0 = never. E.g. ``episode_time_s * fps`` to start every episode afresh.
+        render_cameras: Playroom cameras to return as images (``observation.images.<cam>``); none by default.
+            (Not called ``cameras``: LeRobot's RobotConfig reserves that name for real camera configs.)
+        image_size: height and width of the rendered images (pixels).
+        sim_id: name under which the connected sim is published to a ``play_operator`` teleoperator.
+    """
+
+    seed: int = 0
+    auto_reset_steps: int = 0
+    render_cameras: list[str] = field(default_factory=list)
+    image_size: int = 128
+    sim_id: str = "default"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.auto_reset_steps < 0:
+            raise ValueError(f"auto_reset_steps={self.auto_reset_steps}: expected >= 0 (0 = never)")
+        if not 16 <= self.image_size <= 480:
+            raise ValueError(f"image_size={self.image_size}: expected 16..480")
