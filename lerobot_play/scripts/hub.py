@@ -16,9 +16,12 @@ import logging
 import sys
 
 import draccus
+import httpx
+from huggingface_hub.errors import HfHubHTTPError
 
 from lerobot_play.hub.configs import HubPullConfig, HubPushConfig
 from lerobot_play.hub.endpoint import HubInputError
+from lerobot_play.hub.push import HubPushError
 
 _USAGE = (
     "usage: lerobot-play hub push --path=DIR --repo_id=NS/NAME --repo_type=dataset|model [--revision=BRANCH] "
@@ -29,6 +32,17 @@ _USAGE = (
 )
 
 
+def _log_to_stderr() -> None:
+    """Show the INFO lines of :mod:`lerobot_play.hub` (endpoint, repo, revision, files, bytes, commit)."""
+    logger = logging.getLogger("lerobot_play.hub")
+    if not logger.handlers:
+        handler = logging.StreamHandler()
+        handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+        logger.addHandler(handler)
+        logger.setLevel(logging.INFO)
+        logger.propagate = False
+
+
 def main(argv: list[str]) -> None:
     """Run ``hub push`` or ``hub pull`` with LeRobot-style flags."""
     if not argv or argv[0] in ("-h", "--help"):
@@ -37,8 +51,7 @@ def main(argv: list[str]) -> None:
     action, rest = argv[0], argv[1:]
     if action not in ("push", "pull"):
         sys.exit(f"lerobot-play hub: action={action!r}: expected 'push' or 'pull'\n\n{_USAGE}")
-    if not logging.getLogger().handlers:
-        logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+    _log_to_stderr()
     try:
         if action == "push":
             from lerobot_play.hub.push import push
@@ -66,3 +79,10 @@ def main(argv: list[str]) -> None:
             )
     except HubInputError as err:
         sys.exit(f"lerobot-play hub {action}: {err}")
+    except draccus.utils.ParsingError as err:
+        if isinstance(err.__cause__, HubInputError):  # raised by the config's __post_init__
+            sys.exit(f"lerobot-play hub {action}: {err.__cause__}")
+        raise
+    except (HubPushError, httpx.HTTPError, HfHubHTTPError) as err:
+        # network and server errors: one clear line, not a traceback (the remote is unchanged, see docs/hub.md)
+        sys.exit(f"lerobot-play hub {action} failed: {type(err).__name__}: {err}")

@@ -32,6 +32,7 @@ from hub_testlib import (
     MODEL_REPO,
     N_EPISODES,
     N_FRAMES,
+    client_env,
     ensure_olah,
     free_port,
     make_git_mirror,
@@ -148,24 +149,12 @@ class HubClient:
         return lambda **kwargs: self._pool.submit(fn, **kwargs).result(timeout=CLIENT_TIMEOUT_S)
 
 
-def client_env(tripwire_url: str) -> dict[str, str]:
-    """Environment of every client process: online, a token, all non-loopback traffic to the tripwire."""
-    return {
-        "HF_HUB_OFFLINE": "0",
-        "HF_HUB_DISABLE_XET": "0",  # so that it is lerobot_play that turns Xet off for mirrors
-        "HF_TOKEN": "hf_loopback_test_token",
-        "HTTP_PROXY": tripwire_url,
-        "HTTPS_PROXY": tripwire_url,
-        "ALL_PROXY": tripwire_url,
-        "NO_PROXY": "127.0.0.1,localhost",
-    }
-
-
 @pytest.fixture(scope="session")
 def hub_client(tripwire):
     context = multiprocessing.get_context("spawn")
     env = client_env(tripwire.url)
     with ProcessPoolExecutor(1, mp_context=context, initializer=hub_worker.init, initargs=(env,)) as pool:
+        pool.submit(hub_worker.warm_up)  # imports overlap with the fixtures built in this process
         yield HubClient(pool)
 
 
@@ -199,7 +188,7 @@ def olah(tmp_path_factory, tiny_dataset, tiny_checkpoint):
         deadline = time.monotonic() + 60
         while True:
             try:
-                with no_proxy.open(f"{url}/api/datasets/{DATASET_REPO}", timeout=2) as r:
+                with no_proxy.open(f"{url}/api/datasets/{DATASET_REPO}/revision/main", timeout=2) as r:
                     if r.status == 200:
                         break
             except OSError:

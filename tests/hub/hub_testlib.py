@@ -30,6 +30,19 @@ def tree_bytes(folder: Path, skip: tuple[str, ...] = ()) -> dict[str, bytes]:
     return out
 
 
+def client_env(tripwire_url: str) -> dict[str, str]:
+    """Environment of every client process: online, a token, all non-loopback traffic to the tripwire."""
+    return {
+        "HF_HUB_OFFLINE": "0",
+        "HF_HUB_DISABLE_XET": "0",  # so that it is lerobot_play that turns Xet off for mirrors
+        "HF_TOKEN": "hf_loopback_test_token",
+        "HTTP_PROXY": tripwire_url,
+        "HTTPS_PROXY": tripwire_url,
+        "ALL_PROXY": tripwire_url,
+        "NO_PROXY": "127.0.0.1,localhost",
+    }
+
+
 def _find_python() -> str:
     """python3.12 on PATH or a pyenv 3.12 (as the Makefile), else any Python >= 3.10 that runs."""
     candidates = [

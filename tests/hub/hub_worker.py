@@ -106,3 +106,10 @@ def xet_state() -> dict[str, bool]:
         "HF_HUB_DISABLE_XET": constants.HF_HUB_DISABLE_XET,
         "hf_xet_installed": importlib.util.find_spec("hf_xet") is not None,
     }
+
+
+def warm_up() -> None:
+    """Import what the client calls need, while the test process builds its fixtures (2 cores)."""
+    import lerobot.datasets.utils  # noqa: F401 - the dataset card
+
+    import lerobot_play.hub  # noqa: F401
