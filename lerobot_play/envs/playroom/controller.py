@@ -16,6 +16,8 @@ Per control step (30 Hz):
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -42,6 +44,9 @@ JOINT_LIMIT_MARGIN = 0.01
 class DeltaEEController:
     """Integrates delta actions into a Cartesian target and maps it to joint targets.
 
+    Written for speed (it runs every control step): preallocated buffers, MuJoCo's C quaternion and
+    Cholesky routines, and no per-step array allocation.
+
     Args:
         physics: the scene to control.
     """
@@ -49,21 +54,35 @@ class DeltaEEController:
     def __init__(self, physics: PlayroomPhysics):
         self.physics = physics
         nv = physics.model.nv
-        self._jacp = np.zeros((3, nv))
-        self._jacr = np.zeros((3, nv))
-        self._dof = physics.arm_dofadr
+        self._jac = np.zeros((6, nv))
+        self._jacp, self._jacr = self._jac[0:3], self._jac[3:6]  # contiguous row blocks for mj_jacSite
+        arm = physics.arm_dof_slice
+        self._j = self._jac[:, arm]  # (6, 7) view
+        self._jt = self._j.T
         self._lam2_eye = (DLS_DAMPING**2) * np.eye(6)
-        self._eye7 = np.eye(7)
+        self._a = np.zeros((6, 6))
         self._qlo = physics.arm_range[:, 0] + JOINT_LIMIT_MARGIN
         self._qhi = physics.arm_range[:, 1] - JOINT_LIMIT_MARGIN
+        self._q_home_scaled = NULL_SPACE_GAIN * layout.HOME_ARM_QPOS
         self._err = np.zeros(6)
+        self._rhs = np.zeros(6)
+        self._y = np.zeros(6)
+        self._z = np.zeros(7)
+        self._dq = np.zeros(7)
+        self._qt = np.zeros(7)
         self._quat = np.zeros(4)
         self._dquat = np.zeros(4)
         self._tmp_quat = np.zeros(4)
+        self._rot = np.zeros(3)
+        self._rot_world = np.zeros(3)
+        self._axis = np.zeros(3)
+        self._ws_lo = layout.WORKSPACE_LOW.tolist()
+        self._ws_hi = layout.WORKSPACE_HIGH.tolist()
+        self._act_lo = ACTION_LOW.astype(np.float64).tolist()
+        self._act_hi = ACTION_HIGH.astype(np.float64).tolist()
         self.target_pos = np.zeros(3)
         self.target_quat = np.zeros(4)
         self.finger_target = np.zeros(2)
-        self._action = np.zeros(8)
         self.reset()
 
     def reset(self) -> None:
@@ -74,55 +93,69 @@ class DeltaEEController:
         self.finger_target[:] = p.finger_qpos()
 
     def apply(self, action: np.ndarray) -> None:
-        """Turn one (finite) 8-D action into actuator targets; out-of-bound values are clipped."""
-        a = np.clip(action, ACTION_LOW, ACTION_HIGH, out=self._action)
+        """Turn one finite 8-D action into actuator targets; out-of-bound values are clipped."""
+        lo, hi = self._act_lo, self._act_hi
+        a = [min(max(float(action[i]), lo[i]), hi[i]) for i in range(8)]
         p = self.physics
         ee = p.ee_pos()
-        # 1. position target: integrate, clip to workspace, leash to the actual EE
-        t = self.target_pos
-        t += a[0:3]
-        np.clip(t, layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH, out=t)
-        np.clip(t, ee - MAX_POS_LEAD, ee + MAX_POS_LEAD, out=t)
-        # 2. orientation target: world-frame increment, leashed to the actual orientation
-        mujoco.mju_mat2Quat(self._quat, p.ee_xmat())
-        _quat_from_rotvec(self._dquat, a[3:6])
-        mujoco.mju_mulQuat(self._tmp_quat, self._dquat, self.target_quat)
-        self.target_quat[:] = self._tmp_quat
         err = self._err
-        mujoco.mju_subQuat(err[3:6], self.target_quat, self._quat)  # body-frame error of target vs current
-        angle = float(np.sqrt(err[3] * err[3] + err[4] * err[4] + err[5] * err[5]))
-        if angle > MAX_ROT_LEAD:
-            err[3:6] *= MAX_ROT_LEAD / angle
-            mujoco.mju_copy(self.target_quat, self._quat)
-            mujoco.mju_quatIntegrate(self.target_quat, err[3:6], 1.0)
-        # body-frame rotation error -> world frame
-        r = p.ee_xmat().reshape(3, 3)
-        err[3:6] = r @ err[3:6]
-        err[0:3] = t - ee
-        # 3. damped least squares + null-space posture term
+        # 1. position target: integrate, clip to the workspace box, leash to the actual end-effector
+        t = self.target_pos
+        for i in range(3):
+            e_i = float(ee[i])
+            v = min(max(t[i] + a[i], self._ws_lo[i]), self._ws_hi[i])
+            v = min(max(v, e_i - MAX_POS_LEAD), e_i + MAX_POS_LEAD)
+            t[i] = v
+            err[i] = v - e_i
+        # 2. orientation target: world-frame increment exp(w) * target, leashed to the actual orientation
+        quat, tq, tmp = self._quat, self.target_quat, self._tmp_quat
+        mujoco.mju_mat2Quat(quat, p.ee_xmat())
+        wx, wy, wz = a[3], a[4], a[5]
+        angle = math.sqrt(wx * wx + wy * wy + wz * wz)
+        if angle > 1e-12:
+            axis = self._axis
+            axis[0], axis[1], axis[2] = wx / angle, wy / angle, wz / angle
+            mujoco.mju_axisAngle2Quat(self._dquat, axis, angle)
+            mujoco.mju_mulQuat(tmp, self._dquat, tq)
+            tq[:] = tmp
+        rot = self._rot
+        mujoco.mju_subQuat(rot, tq, quat)  # target vs. current, in the end-effector frame
+        rx, ry, rz = float(rot[0]), float(rot[1]), float(rot[2])
+        rot_err = math.sqrt(rx * rx + ry * ry + rz * rz)
+        if rot_err > MAX_ROT_LEAD:
+            rot *= MAX_ROT_LEAD / rot_err
+            tq[:] = quat
+            mujoco.mju_quatIntegrate(tq, rot, 1.0)
+        mujoco.mju_rotVecQuat(self._rot_world, rot, quat)
+        err[3:6] = self._rot_world
+        # 3. damped least squares with a null-space pull to the home posture:
+        #    dq = z + J^T (J J^T + lambda^2 I)^-1 (e - J z),  z = k (q_home - q)
         p.ee_jacobian(self._jacp, self._jacr)
-        jac = np.concatenate((self._jacp[:, self._dof], self._jacr[:, self._dof]))
-        jac_pinv = jac.T @ np.linalg.inv(jac @ jac.T + self._lam2_eye)
-        q = p.arm_qpos()
-        dq = jac_pinv @ err + (self._eye7 - jac_pinv @ jac) @ (NULL_SPACE_GAIN * (layout.HOME_ARM_QPOS - q))
-        np.clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP, out=dq)
-        q += dq
-        np.clip(q, self._qlo, self._qhi, out=q)
-        # 4. fingers
+        j, jt, z, rhs, y, dq, qt = self._j, self._jt, self._z, self._rhs, self._y, self._dq, self._qt
+        q = p.arm_qpos_view()
+        np.multiply(q, -NULL_SPACE_GAIN, out=z)
+        z += self._q_home_scaled
+        np.matmul(j, z, out=rhs)
+        np.subtract(err, rhs, out=rhs)
+        a6 = self._a
+        np.matmul(j, jt, out=a6)
+        a6 += self._lam2_eye
+        mujoco.mju_cholFactor(a6, 0.0)
+        mujoco.mju_cholSolve(y, a6, rhs)
+        np.matmul(jt, y, out=dq)
+        dq += z
+        # joint targets: q + dq, limited per step and kept inside the joint ranges
+        np.minimum(dq, MAX_JOINT_STEP, out=dq)
+        np.maximum(dq, -MAX_JOINT_STEP, out=dq)
+        np.add(q, dq, out=qt)
+        np.minimum(qt, self._qhi, out=qt)
+        np.maximum(qt, self._qlo, out=qt)
+        # 4. fingers: integrate, leash to the actual opening, clip to the finger range
         f = self.finger_target
-        f += a[6:8]
-        fq = p.finger_qpos()
-        np.clip(f, fq - MAX_FINGER_LEAD, fq + MAX_FINGER_LEAD, out=f)
-        np.clip(f, layout.FINGER_RANGE[0], layout.FINGER_RANGE[1], out=f)
-        p.set_arm_ctrl(q, f)
-
-
-def _quat_from_rotvec(out: np.ndarray, rotvec: np.ndarray) -> None:
-    """Unit quaternion (w, x, y, z) of a rotation vector (axis * angle, rad)."""
-    angle = float(np.sqrt(rotvec[0] * rotvec[0] + rotvec[1] * rotvec[1] + rotvec[2] * rotvec[2]))
-    if angle < 1e-12:
-        out[0], out[1], out[2], out[3] = 1.0, 0.0, 0.0, 0.0
-        return
-    s = np.sin(0.5 * angle) / angle
-    out[0] = np.cos(0.5 * angle)
-    out[1], out[2], out[3] = rotvec[0] * s, rotvec[1] * s, rotvec[2] * s
+        fq = p.finger_qpos_view()
+        f_lo, f_hi = layout.FINGER_RANGE
+        for i in range(2):
+            actual = float(fq[i])
+            v = min(max(f[i] + a[6 + i], actual - MAX_FINGER_LEAD), actual + MAX_FINGER_LEAD)
+            f[i] = min(max(v, f_lo), f_hi)
+        p.set_arm_ctrl(qt, f)

@@ -79,9 +79,20 @@ class PlayroomPhysics:
         self.home_key = m.key("home").id
         self.ctrl_arm = slice(0, 7)
         self.ctrl_fingers = slice(7, 9)
+        self.arm_dof_slice = _contiguous(self.arm_dofadr, "arm dofs")
+        self._arm_qslice = _contiguous(self.arm_qadr, "arm qpos")
+        self._finger_qslice = _contiguous(self.finger_qadr, "finger qpos")
         self._warnings_seen = 0
-        self._qpos = self.data.qpos  # cached views (stable for the lifetime of data)
-        self._userdata = self.data.userdata
+        # cached array views into mjData (stable for the lifetime of self.data)
+        d = self.data
+        self._qpos = d.qpos
+        self._ctrl = d.ctrl
+        self._userdata = d.userdata
+        self._site_xpos = d.site_xpos
+        self._site_xmat = d.site_xmat
+        self._warning = d.warning
+        self._arm_q = d.qpos[self._arm_qslice]
+        self._finger_q = d.qpos[self._finger_qslice]
         self.reset_home()
 
     # ---------------------------------------------------------------- state
@@ -156,7 +167,7 @@ class PlayroomPhysics:
     def instability(self) -> str:
         """Why the simulation is not trustworthy now ('' if it is): NaN, MuJoCo warnings, block out of scene."""
         d = self.data
-        warnings = int(d.warning.number.sum())
+        warnings = int(self._warning.number.sum())
         if warnings != self._warnings_seen:
             self._warnings_seen = warnings
             names = [mujoco.mjtWarning(i).name for i, n in enumerate(d.warning.number) if n > 0]
@@ -181,14 +192,13 @@ class PlayroomPhysics:
     # ---------------------------------------------------------------- observation
     def read_observation(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> None:
         """Fill ``agent_pos`` (8,) and ``environment_state`` (11,) in place (any float dtype)."""
-        d = self.data
-        p = d.site_xpos[self.ee_site]
-        r = d.site_xmat[self.ee_site]  # row-major world-from-EE
+        p = self._site_xpos[self.ee_site]
+        r = self._site_xmat[self.ee_site]  # row-major world-from-EE
         # relative to home: R_rel = R_ee @ diag(1, -1, -1) (negate columns 1 and 2)
         rel = (r[0], -r[1], -r[2], r[3], -r[4], -r[5], r[6], -r[7], -r[8])
         agent_pos[0:3] = p
         agent_pos[3:6] = _euler_from_rowmajor(rel)
-        agent_pos[6:8] = self._qpos[self.finger_qadr]
+        agent_pos[6:8] = self._finger_q
         a = self.block_qadr
         environment_state[0:3] = self._qpos[a : a + 3]
         environment_state[3:6] = _quat_to_euler_xyz(self._qpos[a + 3 : a + 7])
@@ -207,11 +217,11 @@ class PlayroomPhysics:
     # ---------------------------------------------------------------- named accessors
     def ee_pos(self) -> np.ndarray:
         """End-effector (grasp point between the fingers) position, world frame (view)."""
-        return self.data.site_xpos[self.ee_site]
+        return self._site_xpos[self.ee_site]
 
     def ee_xmat(self) -> np.ndarray:
         """End-effector rotation, row-major 9-vector (view)."""
-        return self.data.site_xmat[self.ee_site]
+        return self._site_xmat[self.ee_site]
 
     def ee_jacobian(self, jacp: np.ndarray, jacr: np.ndarray) -> None:
         """Fill the (3, nv) translational and rotational Jacobians of the end-effector site."""
@@ -225,6 +235,14 @@ class PlayroomPhysics:
         """Left and right finger openings (copy)."""
         return self._qpos[self.finger_qadr]
 
+    def arm_qpos_view(self) -> np.ndarray:
+        """The 7 arm joint angles as a live view into ``qpos`` (do not write)."""
+        return self._arm_q
+
+    def finger_qpos_view(self) -> np.ndarray:
+        """The 2 finger openings as a live view into ``qpos`` (do not write)."""
+        return self._finger_q
+
     def set_arm(self, arm_qpos: np.ndarray, fingers: np.ndarray) -> None:
         """Place the arm (7 joints) and fingers (2 openings) at rest, with matching actuator targets."""
         d = self.data
@@ -236,8 +254,8 @@ class PlayroomPhysics:
 
     def set_arm_ctrl(self, arm_targets: np.ndarray, finger_targets: np.ndarray) -> None:
         """Set the position-actuator targets of the 7 arm joints and 2 fingers."""
-        self.data.ctrl[self.ctrl_arm] = arm_targets
-        self.data.ctrl[self.ctrl_fingers] = finger_targets
+        self._ctrl[self.ctrl_arm] = arm_targets
+        self._ctrl[self.ctrl_fingers] = finger_targets
 
     def block_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Block centre position and (w, x, y, z) quaternion (copies)."""
@@ -291,6 +309,14 @@ class PlayroomPhysics:
         """Let the scene come to rest for some control steps with the current actuator targets."""
         for _ in range(n_control_steps):
             self.step()
+
+
+def _contiguous(addresses: np.ndarray, what: str) -> slice:
+    """The slice covering consecutive ``addresses`` (the model is authored so that they are)."""
+    start = int(addresses[0])
+    if not np.array_equal(addresses, np.arange(start, start + len(addresses))):
+        raise ValueError(f"{what}: expected consecutive addresses in the model, got {addresses.tolist()}")
+    return slice(start, start + len(addresses))
 
 
 def _quat_to_euler_xyz(q: np.ndarray) -> tuple[float, float, float]:
