@@ -1,0 +1,79 @@
+"""Cloned play: unroll a trained Play-BC in the Playroom for hours and record it (the paper's Algorithm 1, step 3).
+
+For each one-minute episode the env is reset to a start state drawn from human play (or the env's own
+reset distribution), the policy's recurrent state is reset, and actions are sampled from the policy for
+the whole episode. Many envs are stepped together with one batched policy call per control step, in
+several worker processes (shards), merged at the end into one LeRobotDataset (see :mod:`lerobot_play.rollout`).
+Every frame carries ``source="cloned"``, ``producer=<checkpoint path>`` and its ``episode_seed``.
+
+Usage (Python)::
+
+    cfg = CloneConfig(policy=PolicyRef(path="outputs/pbc/checkpoints/last/pretrained_model"),
+                      output_dir="data/cloned", hours=10, initial_states="data/human_play")
+    summary = generate_cloned_play(cfg)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lerobot_play.rollout.actors import ActorSpec
+from lerobot_play.rollout.config import RolloutConfig
+from lerobot_play.rollout.runner import run
+
+SOURCE = "cloned"
+
+
+@dataclass
+class PolicyRef:
+    """``--policy.path``: the checkpoint to unroll.
+
+    Args:
+        path: a ``pretrained_model`` directory (``lerobot-train``'s ``checkpoints/<step>/pretrained_model``).
+    """
+
+    path: str = ""
+
+
+@dataclass
+class CloneConfig(RolloutConfig):
+    """Flags of ``lerobot-play clone`` (plus every :class:`~lerobot_play.rollout.config.RolloutConfig` flag).
+
+    Args:
+        policy: the checkpoint (``--policy.path=...``).
+        temperature: sampling temperature of the policy (default: the checkpoint's, 1.0 for Play-BC).
+    """
+
+    policy: PolicyRef = field(default_factory=PolicyRef)
+    temperature: float | None = None
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.policy.path:
+            raise ValueError(
+                "--policy.path is required: a pretrained_model directory of a Play-BC checkpoint"
+            )
+        if not (Path(self.policy.path) / "config.json").is_file():
+            raise ValueError(
+                f"--policy.path={self.policy.path}: no config.json there (expected a pretrained_model dir)"
+            )
+        if self.temperature is not None and not self.temperature > 0:
+            raise ValueError(f"--temperature: expected > 0, got {self.temperature}")
+
+    def actor(self) -> ActorSpec:
+        """The policy actor of these flags."""
+        return ActorSpec(
+            kind="policy", policy_path=str(Path(self.policy.path).resolve()), temperature=self.temperature
+        )
+
+
+def generate_cloned_play(cfg: CloneConfig, make_env=None) -> dict:
+    """Generate (or resume, or merge) a cloned-play run; returns the run summary.
+
+    Args:
+        cfg: the flags.
+        make_env: optional env factory taking the episode length (a test hook; default: ``PlayroomEnv``).
+    """
+    actor = cfg.actor()
+    return run(cfg.run_spec(actor, SOURCE, producer=actor.policy_path, make_env=make_env))
