@@ -20,6 +20,7 @@ import time
 from dataclasses import dataclass, field
 
 import draccus
+from draccus.utils import ParsingError
 
 from lerobot_play.datasets import features as F
 
@@ -145,8 +146,8 @@ def main(argv: list[str]) -> None:
         logging.basicConfig(level=logging.WARNING, format="%(asctime)s %(levelname)s %(message)s")
     try:
         cfg = draccus.parse(config_class=RecordConfig, args=argv)
-    except ValueError as err:
-        sys.exit(f"lerobot-play record: {err}")
+    except (ValueError, ParsingError) as err:
+        sys.exit(f"lerobot-play record: {err.__cause__ or err}")
     try:
         run(cfg)
     except (FileExistsError, ValueError, RuntimeError) as err:

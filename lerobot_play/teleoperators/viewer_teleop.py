@@ -1,0 +1,73 @@
+"""A person plays in a MuJoCo viewer window with the keyboard; frames go to the same crash-safe writer.
+
+``lerobot-play record --operator=keyboard --output_dir=DIR`` opens ``mujoco.viewer.launch_passive`` on
+the Playroom and runs the scene in real time (30 Hz). Keys (see
+:mod:`lerobot_play.teleoperators.keyboard_mapping`): numpad or arrows/PgUp/PgDn/Home/End move the end
+effector, 5/Insert toggles the gripper, Enter saves the episode, ./Delete discards it. Closing the
+window saves the episode in progress if it is at least :data:`MIN_EPISODE_S` long; Ctrl-C drops it.
+Needs a display (X11/Wayland with GLFW); the key mapping itself is tested headless.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+
+from lerobot_play.datasets import features as F
+from lerobot_play.datasets.writer import PlayDatasetWriter
+from lerobot_play.teleoperators.keyboard_mapping import KeyboardCommand
+
+MIN_EPISODE_S = 1.0
+"""Shortest episode kept when the window is closed (s)."""
+
+
+def record_keyboard_play(
+    writer: PlayDatasetWriter, seed: int = 0, image_size: tuple[int, int] = (128, 128)
+) -> None:
+    """Run the viewer loop until the window is closed, committing episodes on Enter."""
+    import mujoco.viewer
+
+    from lerobot_play.datasets.human_play import make_play_env
+
+    env = make_play_env(writer.camera_names, image_size)
+    obs, _ = env.reset(seed=seed)
+    command = KeyboardCommand()
+    lock = threading.Lock()
+
+    def on_key(keycode: int) -> None:
+        with lock:
+            command.on_key(keycode, time.monotonic())
+
+    period = 1.0 / F.FPS
+    writer.start_episode(seed=seed)
+    with mujoco.viewer.launch_passive(env.physics.model, env.physics.data, key_callback=on_key) as viewer:
+        next_tick = time.monotonic()
+        while viewer.is_running():
+            now = time.monotonic()
+            with lock:
+                action = command.action(now, obs[F.ENV_KEY_STATE][6:8])
+                event = command.pop_episode_event()
+            if event == "save" and writer.pending_frames:
+                writer.save_episode()
+                print(f"saved episode {writer.num_episodes - 1}")
+                writer.start_episode(seed=seed)
+            elif event == "discard":
+                writer.discard_episode()
+                print("discarded the episode in progress")
+                writer.start_episode(seed=seed)
+            writer.add_frame(
+                obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE], action, obs.get(F.ENV_KEY_PIXELS)
+            )
+            with viewer.lock():
+                obs, _, terminated, _, info = env.step(action)
+            viewer.sync()
+            if terminated:
+                print(f"physics unstable ({info['unstable_reason']}): episode discarded, scene reset")
+                writer.discard_episode()
+                obs, _ = env.reset()
+                writer.start_episode(seed=seed)
+            next_tick += period
+            time.sleep(max(0.0, next_tick - time.monotonic()))
+    if writer.pending_frames >= MIN_EPISODE_S * F.FPS:
+        writer.save_episode()
+    env.close()

@@ -1,0 +1,108 @@
+"""The three ways to record: `lerobot-play record`, stock `lerobot-record`, and the keyboard mapping."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lerobot_play.datasets import features as F
+from lerobot_play.datasets.labeling import load_play_arrays
+from lerobot_play.scripts import record
+from lerobot_play.teleoperators import keyboard_mapping as km
+
+
+def _load(root: Path):
+    from lerobot.datasets import LeRobotDataset
+
+    return LeRobotDataset("local/human_play", root=root, video_backend="pyav")
+
+
+def test_lerobot_play_record_writes_resumes_and_refuses(tmp_path, capsys):
+    root = tmp_path / "play"
+    args = [f"--output_dir={root}", "--minutes=0.3", "--episode_seconds=2", "--seed=3"]
+    record.main(args)
+    ds = _load(root)
+    assert ds.num_episodes >= 2 and len(ds) >= 180  # 6 s of play in >= 2 s episodes
+    lengths = np.diff(
+        np.r_[
+            0,
+            np.flatnonzero(np.diff(load_play_arrays(root, "local/human_play")["episode_index"])) + 1,
+            len(ds),
+        ]
+    )
+    assert (lengths >= 60).all() and (lengths <= 60 + 15 * F.FPS).all()  # cut at a boundary after 2 s
+    item = ds[0]
+    assert item[F.SOURCE_KEY] == "human" and item["producer"] == "play_operator/v1"
+    assert set(ds.features) >= {F.OBS_STATE, F.OBS_ENV_STATE, F.ACTION, F.SOURCE_KEY}
+    actions = load_play_arrays(root, "local/human_play")["actions"]
+    assert (actions >= F.ACTION_LOW - 1e-6).all() and (actions <= F.ACTION_HIGH + 1e-6).all()
+    with pytest.raises(SystemExit, match="resume"):
+        record.main(args)
+    before = ds.num_episodes
+    record.main([*args[:-1], "--seed=3", "--resume=true", "--minutes=0.03"])
+    assert _load(root).num_episodes > before
+    assert "episodes" in capsys.readouterr().out
+
+
+def test_record_config_rejects_bad_flags():
+    with pytest.raises(SystemExit, match="minutes=-1"):
+        record.main(["--output_dir=x", "--minutes=-1"])
+    with pytest.raises(SystemExit, match="cameras: 'nope'"):
+        record.main(["--output_dir=x", "--cameras=[nope]"])
+    with pytest.raises(SystemExit, match="operator='vr'"):
+        record.main(["--output_dir=x", "--operator=vr"])
+
+
+def test_stock_lerobot_record_with_sim_robot_and_play_operator(tmp_path):
+    root = tmp_path / "rec"
+    exe = Path(sys.executable).with_name("lerobot-record")
+    cmd = [
+        str(exe), "--robot.type=playroom_sim", "--robot.seed=1", "--teleop.type=play_operator",
+        "--dataset.repo_id=local/rec", f"--dataset.root={root}", "--dataset.single_task=play",
+        "--dataset.fps=30", "--dataset.episode_time_s=2", "--dataset.reset_time_s=0", "--dataset.num_episodes=1",
+        "--dataset.push_to_hub=false", "--dataset.video=false", "--display_data=false", "--play_sounds=false",
+    ]  # fmt: skip
+    out = subprocess.run(
+        cmd, capture_output=True, text=True, timeout=180, env={**os.environ, "HF_HUB_OFFLINE": "1"}
+    )
+    assert out.returncode == 0, out.stderr[-3000:]
+    from lerobot.datasets import LeRobotDataset
+
+    ds = LeRobotDataset("local/rec", root=root, video_backend="pyav")
+    assert ds.num_episodes == 1 and len(ds) >= 20  # real time: ~60 frames, fewer on a loaded machine
+    assert ds.features[F.OBS_STATE]["names"] == list(F.FULL_STATE_NAMES)  # 19 scalars: robot 8 + env 11
+    assert ds.features[F.ACTION]["names"] == list(F.ACTION_NAMES)
+    actions = ds.hf_dataset.data.table.column(F.ACTION).to_pylist()
+    assert np.abs(np.asarray(actions)).sum() > 0  # the operator moved the arm
+
+
+def test_keyboard_keys_move_the_right_axis_and_expire():
+    cmd = km.KeyboardCommand()
+    fingers = np.array([km.FINGER_OPEN, km.FINGER_OPEN])
+    assert not cmd.action(0.0, fingers).any()
+    cmd.on_key(km.KEY_UP, now=0.0)  # +x
+    cmd.on_key(km.KEY_PAGE_DOWN, now=0.0)  # -z
+    a = cmd.action(0.1, fingers)
+    assert a[0] == pytest.approx(km.LINEAR_SPEED / F.FPS) and a[2] == pytest.approx(-km.LINEAR_SPEED / F.FPS)
+    assert a[1] == 0 and not a[3:].any()
+    assert not cmd.action(0.1 + km.HOLD_S, fingers)[:3].any()  # released: motion stops within HOLD_S
+    cmd.on_key(km.KEY_HOME, now=1.0)  # yaw +
+    assert cmd.action(1.0, fingers)[5] > 0
+
+
+def test_keyboard_gripper_toggle_and_episode_events():
+    cmd = km.KeyboardCommand()
+    cmd.on_key(km.KEY_INSERT, now=0.0)  # close
+    a = cmd.action(0.0, np.array([0.04, 0.04]))
+    assert (a[6:8] < 0).all() and (a[6:8] >= F.ACTION_LOW[6:8]).all()
+    cmd.on_key(km.KEY_ENTER, now=0.0)
+    assert cmd.pop_episode_event() == "save" and cmd.pop_episode_event() is None
+    cmd.on_key(km.KEY_DELETE, now=0.0)
+    assert cmd.pop_episode_event() == "discard"
+    cmd.on_key(ord("W"), now=0.0)  # letters belong to the viewer: ignored
+    assert not cmd.action(0.0, np.array([0.0, 0.0]))[:6].any()
