@@ -123,9 +123,9 @@ def test_temperature_concentrates_samples_and_deterministic_modes():
     batch = DiscretizedLogisticMixture(*(t.expand(n, 2, 3) for t in (logits, means, log_scales)))
     hot = batch.sample(1.0, torch.Generator().manual_seed(1))
     cold = batch.sample(0.05, torch.Generator().manual_seed(1))
-    mode = batch.mode()[0]
-    assert ((cold - mode).abs().mean(0) < (hot - mode).abs().mean(0)).all()
     dist = DiscretizedLogisticMixture(logits, means, log_scales)
+    mode = dist.mode()
+    assert ((cold - mode).abs().mean(0) < (hot - mode).abs().mean(0)).all()
     probs = _numpy_bin_probs(logits.numpy(), means.numpy(), log_scales.numpy())
     centres = np.linspace(-1, 1, NUM_BINS)
     np.testing.assert_allclose(dist.mean().numpy(), probs @ centres, atol=1e-5)

@@ -24,7 +24,6 @@ from typing import Any
 import torch
 from lerobot.policies.pretrained import PreTrainedPolicy
 from torch import Tensor, nn
-from torch.nn.utils.rnn import pack_padded_sequence
 
 from lerobot_play.datasets.features import ACTION
 from lerobot_play.policies.common.discretized_logistic import DiscretizedLogisticMixture
@@ -197,32 +196,52 @@ class LMPPolicy(PreTrainedPolicy):
         return nll + beta * kl_per_window.mean(), info
 
 
+def reverse_real_steps(x: Tensor, lengths: Tensor) -> Tensor:
+    """Reverse each window's real steps in time, leaving its padded tail in place.
+
+    Args:
+        x: (B, T, D) windows.
+        lengths: (B,) real steps of each window.
+
+    Returns:
+        (B, T, D) with ``out[b, t] = x[b, lengths[b] - 1 - t]`` for ``t < lengths[b]``, else ``x[b, t]``.
+        It is its own inverse.
+    """
+    steps = torch.arange(x.shape[1], device=x.device).unsqueeze(0)  # (1, T)
+    lengths = lengths.to(x.device).unsqueeze(1)  # (B, 1)
+    index = torch.where(steps < lengths, lengths - 1 - steps, steps)  # (B, T)
+    return x.gather(1, index.unsqueeze(-1).expand(-1, -1, x.shape[2]))  # (B, T, D)
+
+
 class PlanRecognition(nn.Module):
-    """Posterior q(z | tau): a bidirectional RNN over a window's (state, action) pairs -> Gaussian."""
+    """Posterior q(z | tau): a bidirectional RNN over a window's (state, action) pairs -> Gaussian.
+
+    Each layer runs a forward and a backward RNN over the *real* steps of every window (the backward
+    one over the time-reversed real steps), and feeds both outputs to the next layer; padded steps never
+    reach a real step's output. This is what a packed bidirectional ``nn.LSTM`` computes, without packed
+    sequences, which are 5x slower on CPU here (perf-notes style measurement in docs/lmp.md).
+    """
 
     def __init__(self, config: LMPConfig) -> None:
         super().__init__()
         rnn_cls = nn.LSTM if config.rnn_type == "lstm" else nn.GRU
-        self.rnn = rnn_cls(
-            config.state_dim + config.action_dim,
-            config.posterior_hidden_size,
-            num_layers=config.posterior_num_layers,
-            batch_first=True,
-            bidirectional=True,
-        )
-        self.head = GaussianHead(2 * config.posterior_hidden_size, config.latent_dim)
+        hidden = config.posterior_hidden_size
+        sizes = [config.state_dim + config.action_dim] + [2 * hidden] * (config.posterior_num_layers - 1)
+        self.forward_rnns = nn.ModuleList(rnn_cls(size, hidden, batch_first=True) for size in sizes)
+        self.backward_rnns = nn.ModuleList(rnn_cls(size, hidden, batch_first=True) for size in sizes)
+        self.head = GaussianHead(2 * hidden, config.latent_dim)
 
     def forward(self, states: Tensor, actions: Tensor, lengths: Tensor) -> DiagonalGaussian:
-        """states (B, T, S), actions (B, T, A), lengths (B,) real steps -> posterior over (B, Z).
-
-        Padded steps are excluded (packed sequence): the backward direction starts at the last real step.
-        """
+        """states (B, T, S), actions (B, T, A), lengths (B,) real steps -> posterior over (B, Z)."""
         x = torch.cat([states, actions.to(states.dtype)], dim=-1)  # (B, T, S + A)
-        packed = pack_padded_sequence(x, lengths.cpu(), batch_first=True, enforce_sorted=False)
-        _, final = self.rnn(packed)
-        h_n = final[0] if isinstance(final, tuple) else final  # (L * 2, B, H)
-        summary = torch.cat([h_n[-2], h_n[-1]], dim=-1)  # (B, 2H): top layer, forward and backward
-        return self.head(summary)
+        for forward_rnn, backward_rnn in zip(self.forward_rnns, self.backward_rnns, strict=True):
+            fwd, _ = forward_rnn(x)  # (B, T, H)
+            bwd, _ = backward_rnn(reverse_real_steps(x, lengths))  # (B, T, H), reversed time
+            x = torch.cat([fwd, reverse_real_steps(bwd, lengths)], dim=-1)  # (B, T, 2H), forward time
+        last = (lengths.to(x.device) - 1).view(-1, 1, 1).expand(-1, 1, fwd.shape[2])  # (B, 1, H)
+        fwd_final = fwd.gather(1, last).squeeze(1)  # (B, H): forward RNN after the last real step
+        bwd_final = bwd.gather(1, last).squeeze(1)  # (B, H): backward RNN after reaching step 0
+        return self.head(torch.cat([fwd_final, bwd_final], dim=-1))  # over (B, Z)
 
 
 class PlanProposal(nn.Module):
