@@ -1,0 +1,111 @@
+"""The uniform solver interface: ``reset(obs)``, ``act(obs) -> action``, ``done``.
+
+A solver is a closed-loop script: :meth:`ScriptedSolver.script` is a generator that yields one 8-D action
+per control step and reads the *latest* observation through ``self.scene`` (a :class:`SceneState`, refreshed
+before every step) and ``self.mover`` (the target mirror, :mod:`.motion`). It never touches the simulator.
+Parameters a person would vary live in a frozen dataclass ``Params`` with defaults and a
+``sample(rng)`` classmethod that draws them from safe ranges.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterator, Mapping
+from typing import ClassVar
+
+import numpy as np
+
+from lerobot_play.datasets import features as F
+from lerobot_play.envs.playroom.solvers.motion import Action, Mover
+from lerobot_play.envs.playroom.state import SceneState
+
+
+@dataclasses.dataclass(frozen=True)
+class SolverParams:
+    """Base of every solver's parameters (all fields have defaults).
+
+    Attributes:
+        speed: peak end-effector speed of the free moves (m/s).
+        tremor: stationary std of the optional positional tremor (m per step); 0 = exact.
+    """
+
+    speed: float = 0.35
+    tremor: float = 0.0
+
+    @classmethod
+    def sample(cls, rng: np.random.Generator) -> SolverParams:
+        """Parameters drawn from the ranges a person would use (subclasses add their own fields)."""
+        return cls(**cls._sample_fields(rng))
+
+    @classmethod
+    def _sample_fields(cls, rng: np.random.Generator) -> dict:
+        return {"speed": float(rng.uniform(0.25, 0.45))}
+
+    def __post_init__(self) -> None:
+        if not (0.05 <= self.speed <= 0.6):
+            raise ValueError(f"speed: expected 0.05..0.6 m/s (the action bound is 0.6), got {self.speed!r}")
+
+
+def scene_from_obs(obs) -> SceneState:
+    """A :class:`SceneState` from an env observation dict (``agent_pos``, ``environment_state``), a 19-D
+    vector, or a SceneState."""
+    if isinstance(obs, SceneState):
+        return obs
+    if isinstance(obs, Mapping):
+        missing = [k for k in (F.ENV_KEY_STATE, F.ENV_KEY_ENV_STATE) if k not in obs]
+        if missing:
+            raise ValueError(f"obs: missing keys {missing}; expected the env's state observation dict")
+        return SceneState.from_observation(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    return SceneState.from_vector(np.asarray(obs))
+
+
+class ScriptedSolver:
+    """Base class of the task solvers.
+
+    Args:
+        params: the solver's parameters (``Params()`` defaults when None).
+        rng: random generator for in-script choices and tremor (seeded 0 when None).
+    """
+
+    task: ClassVar[str] = ""
+    Params: ClassVar[type[SolverParams]] = SolverParams
+
+    def __init__(self, params: SolverParams | None = None, rng: np.random.Generator | None = None):
+        self.params = params if params is not None else self.Params()
+        if not isinstance(self.params, self.Params):
+            raise ValueError(
+                f"params: expected {self.Params.__name__} for task {self.task!r}, got {type(self.params).__name__}"
+            )
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.mover = Mover(self.rng, tremor=self.params.tremor)
+        self.scene: SceneState | None = None
+        self.start: SceneState | None = None
+        self.done = False
+        self._gen: Iterator[Action] | None = None
+
+    def reset(self, obs) -> None:
+        """Start a new attempt from the observation ``obs`` (see :func:`scene_from_obs`)."""
+        self.scene = self.start = scene_from_obs(obs)
+        self.mover.sync(self.scene.to_vector()[: F.STATE_DIM], reset=True)
+        self.done = False
+        self._gen = self.script()
+
+    def act(self, obs) -> np.ndarray:
+        """The next 8-D float32 action (within the action bounds) for the observation ``obs``.
+
+        After the script has finished (``done``) it returns actions that hold the targets.
+        """
+        if self._gen is None:
+            raise RuntimeError(f"{type(self).__name__}.act: call reset(obs) first")
+        self.scene = scene_from_obs(obs)
+        self.mover.sync(self.scene.to_vector()[: F.STATE_DIM])
+        if not self.done:
+            try:
+                return next(self._gen)
+            except StopIteration:
+                self.done = True
+        return self.mover.idle()
+
+    def script(self) -> Iterator[Action]:
+        """The task's closed-loop behaviour (one action per step); subclasses implement it."""
+        raise NotImplementedError

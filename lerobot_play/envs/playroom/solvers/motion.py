@@ -1,0 +1,198 @@
+"""Smooth waypoint following through the Playroom's 8-D delta action interface.
+
+:class:`Mover` keeps an exact mirror of the env controller's targets (the controller integrates the
+position deltas, clips the target to the workspace box and leashes it to the actual end effector, see
+``envs/playroom/controller.py``) and offers motion primitives as *generators* that yield one 8-D action
+per 30 Hz control step:
+
+- :meth:`Mover.move_to`: a trapezoidal speed profile (bounded acceleration, smooth stop: the speed never
+  exceeds ``sqrt(2 a d)`` at distance ``d``) towards a waypoint, with an optional gripper yaw and finger
+  goal, an optional stop condition, and stall detection when contact blocks the hand;
+- :meth:`Mover.hold`: stay (optionally pressing towards a point);
+- :meth:`Mover.fingers`: drive both fingers to an opening at a rate, then settle.
+
+Every action is clipped to ``features.ACTION_LOW/HIGH``: exactly what a policy can output. Optional
+Ornstein-Uhlenbeck tremor (``tremor`` > 0) makes the motion human-like for the play operator.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Generator
+
+import numpy as np
+
+from lerobot_play.datasets import features as F
+from lerobot_play.envs.playroom import controller, layout
+
+DT = 1.0 / F.FPS
+"""Control period (s)."""
+DEFAULT_SPEED = 0.35
+"""Default peak end-effector speed (m/s); the action bound allows 0.6 m/s."""
+DEFAULT_ACCEL = 1.5
+"""Default end-effector acceleration and deceleration (m/s^2)."""
+ARRIVE_TOL = 0.01
+"""End-effector distance to a waypoint that counts as arrived (m)."""
+YAW_TOL = 0.04
+"""Yaw error that counts as arrived (rad)."""
+YAW_RATE = 2.0
+"""Default gripper yaw rate (rad/s)."""
+FINGER_RATE = 0.12
+"""Default finger speed (m/s per finger); the action bound allows 0.15 m/s."""
+STALL_STEPS = 10
+"""A move whose end effector advanced less than ``STALL_DIST`` in this many steps is blocked (steps)."""
+STALL_DIST = 0.003
+"""See ``STALL_STEPS`` (m)."""
+TREMOR_TAU_S = 0.25
+"""Correlation time of the optional tremor (s)."""
+
+Action = np.ndarray
+Motion = Generator[Action, None, bool]
+"""A motion primitive: yields actions, returns whether it reached its goal."""
+
+
+def wrap_angle(a: float) -> float:
+    """Angle wrapped to [-pi, pi)."""
+    return float((a + np.pi) % (2.0 * np.pi) - np.pi)
+
+
+class Mover:
+    """Mirror of the controller's targets plus smooth motion primitives.
+
+    Args:
+        rng: random generator for the optional tremor.
+        tremor: stationary standard deviation of the positional tremor (m per step); 0 = none.
+    """
+
+    def __init__(self, rng: np.random.Generator | None = None, tremor: float = 0.0):
+        if tremor < 0.0 or not np.isfinite(tremor):
+            raise ValueError(f"tremor: expected a finite value >= 0 (m per step), got {tremor!r}")
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.tremor = float(tremor)
+        self._noise = np.zeros(3)
+        self.target = np.zeros(3)
+        self.yaw = 0.0
+        self.finger_target = np.zeros(2)
+        self.ee = np.zeros(3)
+        self.ee_yaw = 0.0
+        self.fingers_now = np.zeros(2)
+
+    # ------------------------------------------------------------------ state
+    def sync(self, agent_pos: np.ndarray, reset: bool = False) -> None:
+        """Read the robot state (8,) of the new step; on ``reset`` the targets restart at the actual pose."""
+        self.ee = np.asarray(agent_pos[0:3], dtype=np.float64)
+        self.ee_yaw = float(agent_pos[5])
+        self.fingers_now = np.asarray(agent_pos[6:8], dtype=np.float64)
+        if reset:
+            self.target = self.ee.copy()
+            self.yaw = self.ee_yaw
+            self.finger_target = self.fingers_now.copy()
+            self._noise[:] = 0.0
+
+    def emit(self, d_pos: np.ndarray, d_yaw: float = 0.0, d_fingers: np.ndarray | None = None) -> Action:
+        """One action from desired deltas (clipped to the bounds); updates the target mirror."""
+        action = np.zeros(F.ACTION_DIM, dtype=np.float32)
+        action[0:3] = np.asarray(d_pos) + self._tremor()
+        action[5] = d_yaw
+        if d_fingers is not None:
+            action[6:8] = d_fingers
+        np.clip(action, F.ACTION_LOW, F.ACTION_HIGH, out=action)
+        t = np.clip(self.target + action[0:3], layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
+        self.target = np.clip(t, self.ee - controller.MAX_POS_LEAD, self.ee + controller.MAX_POS_LEAD)
+        self.yaw = wrap_angle(self.yaw + float(action[5]))
+        lead = controller.MAX_FINGER_LEAD
+        f = np.clip(self.finger_target + action[6:8], self.fingers_now - lead, self.fingers_now + lead)
+        self.finger_target = np.clip(f, *layout.FINGER_RANGE)
+        return action
+
+    def idle(self) -> Action:
+        """An action that keeps every target where it is."""
+        return self.emit(np.zeros(3))
+
+    def _tremor(self) -> np.ndarray:
+        if self.tremor == 0.0:
+            return self._noise
+        theta = DT / TREMOR_TAU_S
+        self._noise = self._noise * (1.0 - theta) + self.tremor * np.sqrt(
+            2.0 * theta
+        ) * self.rng.standard_normal(3)
+        return self._noise
+
+    def _finger_step(self, goal: float | None, rate: float) -> np.ndarray | None:
+        if goal is None:
+            return None
+        return np.clip(goal - self.finger_target, -rate * DT, rate * DT)
+
+    def _yaw_step(self, goal: float | None, rate: float) -> float:
+        if goal is None:
+            return 0.0
+        return float(np.clip(wrap_angle(goal - self.yaw), -rate * DT, rate * DT))
+
+    # ------------------------------------------------------------------ primitives
+    def move_to(
+        self,
+        goal: np.ndarray,
+        speed: float = DEFAULT_SPEED,
+        *,
+        accel: float = DEFAULT_ACCEL,
+        yaw: float | None = None,
+        yaw_rate: float = YAW_RATE,
+        fingers: float | None = None,
+        finger_rate: float = FINGER_RATE,
+        tol: float = ARRIVE_TOL,
+        max_steps: int = 120,
+        until: Callable[[], bool] | None = None,
+        stall: bool = True,
+    ) -> Motion:
+        """Move the end effector to ``goal`` (m) at peak ``speed`` (m/s) with a trapezoidal speed profile.
+
+        Returns True when the end effector is within ``tol`` of the goal (and the yaw within
+        :data:`YAW_TOL`), or when ``until()`` became true; False after ``max_steps`` or, with ``stall``,
+        when the commanded point is reached but the hand stopped short (blocked by contact).
+        """
+        goal = np.clip(np.asarray(goal, dtype=np.float64), layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
+        v = 0.0
+        history: list[np.ndarray] = []
+        for _ in range(max_steps):
+            if until is not None and until():
+                return True
+            err = goal - self.target
+            dist = float(np.linalg.norm(err))
+            yaw_ok = yaw is None or abs(wrap_angle(yaw - self.ee_yaw)) < YAW_TOL
+            if float(np.linalg.norm(goal - self.ee)) < tol and yaw_ok:
+                return True
+            history.append(self.ee)
+            blocked = stall and dist < 1e-4 and len(history) > STALL_STEPS and yaw_ok
+            if blocked and float(np.linalg.norm(history[-1] - history[-1 - STALL_STEPS])) < STALL_DIST:
+                return False
+            v = min(speed, v + accel * DT, float(np.sqrt(2.0 * accel * dist)))
+            step = min(v * DT, dist)
+            d_pos = err * (step / dist) if dist > 1e-9 else np.zeros(3)
+            yield self.emit(d_pos, self._yaw_step(yaw, yaw_rate), self._finger_step(fingers, finger_rate))
+        return False
+
+    def hold(self, steps: int, *, fingers: float | None = None, press: np.ndarray | None = None) -> Motion:
+        """Stay for ``steps`` control steps; ``press`` keeps pulling the target towards a point (m)."""
+        for _ in range(max(1, int(steps))):
+            d_pos = np.zeros(3)
+            if press is not None:
+                d_pos = np.clip(np.asarray(press) - self.target, -0.005, 0.005)
+            yield self.emit(d_pos, 0.0, self._finger_step(fingers, FINGER_RATE))
+        return True
+
+    def fingers(self, goal: float, rate: float = FINGER_RATE, settle_steps: int = 3) -> Motion:
+        """Drive both finger targets to ``goal`` (m per finger) at ``rate`` (m/s), then settle."""
+        limit = int(np.ceil(layout.FINGER_RANGE[1] / (rate * DT))) + 6
+        for _ in range(limit):
+            if np.all(np.abs(self.finger_target - goal) < 1e-4):
+                break
+            yield self.emit(np.zeros(3), 0.0, self._finger_step(goal, rate))
+        yield from self.hold(settle_steps, fingers=goal)
+        return True
+
+    def turn_to(self, yaw: float, rate: float = YAW_RATE, max_steps: int = 90) -> Motion:
+        """Turn the gripper about world z to ``yaw`` (rad, relative to home) while holding position."""
+        for _ in range(max_steps):
+            if abs(wrap_angle(yaw - self.ee_yaw)) < YAW_TOL:
+                return True
+            yield self.emit(np.zeros(3), self._yaw_step(yaw, rate))
+        return False
