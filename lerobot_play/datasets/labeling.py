@@ -148,3 +148,20 @@ def load_play_arrays(root: str | Path, repo_id: str = "local/play") -> dict[str,
         "actions": column(F.ACTION),
         "episode_index": table.column("episode_index").to_numpy(),
     }
+
+
+def breadth_report(root: str | Path, repo_id: str = "local/play") -> str:
+    """A text report of a play dataset: minutes, task occurrences (hindsight) and env-state coverage.
+
+    Run: ``python -c "from lerobot_play.datasets.labeling import breadth_report as b; print(b('DIR'))"``.
+    """
+    from lerobot_play.envs.playroom.tasks import TASK_NAMES
+
+    arrays = load_play_arrays(root, repo_id)
+    events = count_events(hindsight_labels(arrays["states"], arrays["episode_index"]))
+    minutes = len(arrays["states"]) / F.FPS / 60
+    lines = [f"{root}: {minutes:.1f} min, {len(np.unique(arrays['episode_index']))} episodes"]
+    lines += [f"  {name:<20} {events.get(name, 0):>5}" for name in TASK_NAMES]
+    lines.append(f"  tasks seen: {sum(1 for n in TASK_NAMES if events.get(n))}/{len(TASK_NAMES)}")
+    lines.append(f"  coverage_cells={coverage_cells(arrays['env_states'])} (10 bins x 11 env dims)")
+    return "\n".join(lines)
