@@ -87,3 +87,13 @@ def make_tiny_policy(policy_type: str, meta=None, **overrides):
     fields = {**(TINY_LMP if policy_type == "lmp" else TINY), **overrides}
     cfg = make_policy_config(policy_type, **fields)
     return make_policy(cfg, ds_meta=meta)
+
+
+@pytest.fixture
+def tiny_policy(goal_dataset_meta):
+    """Factory: ``tiny_policy("lmp", **overrides)`` builds a tiny policy on the shared test dataset."""
+
+    def build(policy_type: str, **overrides):
+        return make_tiny_policy(policy_type, goal_dataset_meta, **overrides)
+
+    return build
