@@ -73,6 +73,7 @@ class RolloutConfig:
             self.world_size = int(os.environ.get("WORLD_SIZE", 1))
         if not 0 <= self.rank < self.world_size:
             raise ValueError(f"--rank: expected 0 <= rank < world_size={self.world_size}, got {self.rank}")
+        self.start_states()  # validates --initial_states
 
     @property
     def workers(self) -> int:

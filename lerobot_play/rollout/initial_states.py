@@ -26,6 +26,7 @@ from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import scenes
 from lerobot_play.envs.playroom.state import euler_xyz_to_matrix
 from lerobot_play.rollout.arm_ik import solve_arm_ik
+from lerobot_play.rollout.columns import read_columns
 
 logger = logging.getLogger(__name__)
 
@@ -38,34 +39,6 @@ RESTORE_TOLERANCE = 0.03
 _BLOCK = slice(F.STATE_DIM, F.STATE_DIM + 3)
 _BLOCK_EULER = slice(F.STATE_DIM + 3, F.STATE_DIM + 6)
 _DOOR, _DRAWER = F.STATE_DIM + 6, F.STATE_DIM + 7
-
-
-def read_columns(
-    root: str | Path, keys: tuple[str, ...], repo_id: str = "local/play"
-) -> dict[str, np.ndarray]:
-    """Columns of a LeRobotDataset as numpy arrays, read through its Arrow table (no per-item decoding).
-
-    Vector features come back as (N, D) float arrays, scalars and strings as (N,) arrays.
-
-    Raises:
-        ValueError: naming a key the dataset does not have.
-    """
-    import pyarrow.compute as pc
-    from lerobot.datasets import LeRobotDataset
-
-    table = LeRobotDataset(repo_id, root=root, video_backend="pyav").hf_dataset.data.table
-    out: dict[str, np.ndarray] = {}
-    for key in keys:
-        if key not in table.column_names:
-            raise ValueError(f"dataset {root} has no column {key!r}; it has {sorted(table.column_names)}")
-        column = table.column(key).combine_chunks()
-        if hasattr(column.type, "value_type"):  # fixed-size list -> (N, D)
-            width = column.type.list_size
-            flat = pc.list_flatten(column).to_numpy(zero_copy_only=False)
-            out[key] = flat.reshape(len(column), width) if width > 0 else flat.reshape(len(column), -1)
-        else:
-            out[key] = column.to_numpy(zero_copy_only=False)
-    return out
 
 
 @dataclass(frozen=True)
