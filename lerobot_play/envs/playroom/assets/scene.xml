@@ -16,7 +16,7 @@ everything collides with the scene (conaffinity 1). -->
 
   <visual>
     <global offwidth="640" offheight="480" azimuth="200" elevation="-30"/>
-    <quality shadowsize="0"/>
+    <quality shadowsize="0" offsamples="0"/>
     <headlight ambient="0.45 0.45 0.45" diffuse="0.6 0.6 0.6" specular="0 0 0"/>
   </visual>
 

@@ -1,0 +1,99 @@
+"""LeRobot integration: the ``playroom`` EnvConfig, stock make_env, the gym id, suites, the CLI."""
+
+from __future__ import annotations
+
+import importlib.machinery
+import subprocess
+import sys
+import types
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from lerobot.envs.configs import EnvConfig
+from lerobot.envs.factory import make_env, make_env_config
+from lerobot.envs.utils import env_to_policy_features
+
+from lerobot_play.datasets import features as F
+from lerobot_play.envs.playroom import config as cfg_module
+from lerobot_play.envs.playroom.config import PlayroomEnvConfig, parse_tasks
+from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.tasks import TASK_NAMES
+
+
+def test_registered_with_lerobot_and_gymnasium():
+    assert "playroom" in EnvConfig.get_known_choices()
+    assert isinstance(make_env_config("playroom"), PlayroomEnvConfig)
+    env = gym.make("lerobot_play/Playroom-v0", task="push_red", obs_type="state")
+    obs, _ = env.reset(seed=0)
+    assert obs["agent_pos"].shape == (F.STATE_DIM,)
+    assert env.unwrapped.task == "push_red"
+
+
+def test_stock_make_env_builds_the_18_task_suite():
+    envs = make_env(PlayroomEnvConfig(task="all"), n_envs=1)
+    assert list(envs) == ["playroom"] and sorted(envs["playroom"]) == list(range(18))
+    vec = envs["playroom"][TASK_NAMES.index("open_sliding")]
+    assert isinstance(vec, gym.vector.SyncVectorEnv)
+    assert vec.call("task")[0] == "open_sliding"
+    assert vec.call("_max_episode_steps") == (240,)
+    obs, info = vec.reset(seed=0)
+    assert obs["environment_state"].shape == (1, F.ENV_DIM)
+    _, _, _, _, info = vec.step(np.zeros((1, 8), np.float32))
+    assert info["is_success"].shape == (1,)
+    for v in envs["playroom"].values():
+        v.close()
+
+
+def test_task_selection_keeps_tasks_order_and_rejects_unknown_names():
+    assert parse_tasks("sweep_right,grasp_lift") == ["grasp_lift", "sweep_right"]
+    assert parse_tasks("all") == list(TASK_NAMES)
+    envs = PlayroomEnvConfig(task="push_blue,open_drawer", suite="none").create_envs(n_envs=2)
+    assert sorted(envs["playroom"]) == [TASK_NAMES.index("open_drawer"), TASK_NAMES.index("push_blue")]
+    assert envs["playroom"][TASK_NAMES.index("push_blue")].num_envs == 2
+    with pytest.raises(ValueError, match="unknown task.*fly"):
+        PlayroomEnvConfig(task="push_red,fly")
+    with pytest.raises(ValueError, match="env.obs_type"):
+        PlayroomEnvConfig(obs_type="depth")
+
+
+def test_features_map_to_lerobot_keys():
+    features = env_to_policy_features(
+        PlayroomEnvConfig(obs_type="pixels_state", cameras=("side",), suite="none")
+    )
+    assert features[F.OBS_STATE].shape == (F.STATE_DIM,)
+    assert features[F.OBS_ENV_STATE].shape == (F.ENV_DIM,)
+    assert features[F.OBS_IMAGES_PREFIX + "side"].shape == (3, 128, 128)
+    assert features[F.ACTION].shape == (F.ACTION_DIM,)
+    goal = env_to_policy_features(PlayroomEnvConfig(suite="none", include_goal=True))
+    assert goal[F.OBS_GOAL].shape == (F.FULL_STATE_DIM,)
+
+
+def test_instances_come_from_the_suite_module_when_it_exists(monkeypatch):
+    maker = PlayroomEnv(task="push_red")
+    maker.reset(seed=7)
+    inst = maker.make_instance(goal=np.full(19, 0.01))
+    suite = types.ModuleType(cfg_module.SUITE_MODULE)
+    suite.__spec__ = importlib.machinery.ModuleSpec(cfg_module.SUITE_MODULE, None)
+    suite.load_suite = lambda: {"push_red": [inst]}
+    monkeypatch.setitem(sys.modules, cfg_module.SUITE_MODULE, suite)
+    config = PlayroomEnvConfig(task="push_red")
+    assert config.include_goal and F.ENV_KEY_GOAL in config.features
+    vec = config.create_envs(n_envs=1)["playroom"][TASK_NAMES.index("push_red")]
+    obs, _ = vec.reset(seed=0)
+    np.testing.assert_allclose(obs["goal"][0], 0.01)
+    np.testing.assert_allclose(obs["environment_state"][0], maker.start_state.to_vector()[8:], atol=1e-6)
+
+
+def test_lerobot_eval_cli_knows_the_env():
+    eval_bin = Path(sys.executable).parent / "lerobot-eval"
+    out = subprocess.run(
+        [str(eval_bin), "--env.type=playroom", "--help"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert "--env.task" in out.stdout and "--env.reset_mode" in out.stdout

@@ -1,0 +1,101 @@
+"""Physical behaviour: stability under random/zero actions, rest, buttons toggling lights, state save/restore."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import drive_to
+
+from lerobot_play.datasets import features as F
+from lerobot_play.envs.playroom import layout
+from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.physics import PlayroomPhysics
+
+RANDOM_EPISODES = 12  # x 240 steps of uniform random actions
+ZERO_EPISODES = 4  # x 240 steps of zero actions
+REST_TOLERANCE = 1e-3  # m: a resting block moves less than this under zero actions
+PENETRATION_TOLERANCE = 0.004  # m: deepest contact penetration allowed
+
+
+def _assert_sane(env: PlayroomEnv, info: dict, where: str) -> None:
+    d = env.physics.data
+    assert not info["physics_unstable"], f"{where}: {info['unstable_reason']}"
+    assert d.warning.number.sum() == 0, f"{where}: MuJoCo warnings {d.warning.number}"
+    assert np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all(), where
+    block_z = env.physics.block_pose()[0][2]
+    assert block_z > layout.DRAWER_FLOOR_Z, f"{where}: block sank to z={block_z:.3f}"
+    if d.ncon:
+        assert d.contact.dist[: d.ncon].min() > -PENETRATION_TOLERANCE, f"{where}: deep penetration"
+
+
+def test_random_actions_stay_stable(play_env):
+    rng = np.random.default_rng(0)
+    for episode in range(RANDOM_EPISODES):
+        play_env.reset(seed=100 + episode)
+        for step in range(play_env._max_episode_steps):
+            action = rng.uniform(F.ACTION_LOW, F.ACTION_HIGH).astype(np.float32)
+            *_, info = play_env.step(action)
+            _assert_sane(play_env, info, f"random episode {episode} step {step}")
+
+
+def test_zero_actions_keep_the_scene_at_rest(play_env):
+    for episode in range(ZERO_EPISODES):
+        obs0, _ = play_env.reset(seed=200 + episode)
+        for step in range(play_env._max_episode_steps):
+            obs, *_, info = play_env.step(np.zeros(8, np.float32))
+            _assert_sane(play_env, info, f"zero episode {episode} step {step}")
+        moved = np.abs(obs["environment_state"] - obs0["environment_state"])
+        assert moved[:3].max() < REST_TOLERANCE, f"block drifted by {moved[:3]} (episode {episode})"
+        assert moved[6:].max() < REST_TOLERANCE, f"fixtures drifted by {moved[6:]} (episode {episode})"
+        np.testing.assert_allclose(obs["agent_pos"][:3], obs0["agent_pos"][:3], atol=2e-3)
+
+
+def test_pressing_a_button_toggles_its_light_once_per_press():
+    env = PlayroomEnv(task="push_green", terminate_on_success=False)
+    env.reset(seed=1)
+    env.physics.set_lights((False, False, False))
+    x, y = layout.BUTTON_XY[1]
+    above, pressed = [x, y, layout.BUTTON_TOP_Z + 0.06], [x, y, layout.BUTTON_TOP_Z - 0.012]
+    drive_to(env, above, fingers=(0.0, 0.0))
+    infos = drive_to(env, pressed, steps=25)
+    assert any(i["is_success"] for i in infos)
+    assert env.physics.lights() == (False, True, False)  # held down: toggled once, not every step
+    drive_to(env, above, steps=20)
+    assert env.physics.button_displacements()[1] < layout.BUTTON_RELEASE_DEPTH  # the spring pushed it back
+    drive_to(env, pressed, steps=25)
+    assert env.physics.lights() == (False, False, False)  # second press toggles it off
+
+
+def test_full_state_round_trip_includes_lights():
+    physics = PlayroomPhysics()
+    physics.reset_home()
+    physics.set_lights((True, False, True))
+    physics.set_fixtures(door=0.1, drawer=0.05)
+    physics.forward()
+    state = physics.get_state()
+    vector = physics.observation_vector()
+    physics.reset_home()
+    assert physics.lights() == (False, False, False)
+    physics.set_state(state)
+    assert physics.lights() == (True, False, True)
+    np.testing.assert_array_equal(physics.observation_vector(), vector)
+    lit = physics.model.mat_rgba[physics.light_mats[0]]
+    dark = physics.model.mat_rgba[physics.light_mats[1]]
+    assert lit[:3].max() > dark[:3].max()
+    with pytest.raises(ValueError, match="state"):
+        physics.set_state(state[:-1])
+
+
+def test_drawer_opens_when_pulled_by_the_handle():
+    env = PlayroomEnv(task="open_drawer")
+    env.reset(seed=2)
+    hook = [
+        layout.DRAWER_HANDLE_X,
+        layout.DRAWER_HOOK_Y_CLOSED - env.start_state.drawer,
+        layout.DRAWER_HANDLE_Z,
+    ]
+    drive_to(env, [hook[0], hook[1], 0.12], fingers=(0.0, 0.0))
+    drive_to(env, hook)
+    infos = drive_to(env, [hook[0], hook[1] - 0.15, hook[2]], steps=40)
+    assert any(i["is_success"] for i in infos)
+    assert env.physics.drawer_position() > 0.1
