@@ -61,14 +61,24 @@ def _find_python() -> str:
 
 
 def ensure_olah() -> Path:
-    """``olah-cli`` from ``<repo>/.venv-olah``, creating the virtualenv from nothing if needed."""
+    """``olah-cli`` from ``<repo>/.venv-olah``, creating the virtualenv from nothing if needed.
+
+    Fast path (about 20 s): a venv without its own pip, filled by this interpreter's pip
+    (``pip --python``) with no bytecode compilation. Fallback: a plain venv and its own pip.
+    """
     cli = OLAH_VENV / "bin" / "olah-cli"
     if OLAH_STAMP.is_file() and cli.is_file():
         return cli
+    python = _find_python()
+    flags = ["install", "-q", "--disable-pip-version-check", "--no-compile", f"olah=={OLAH_VERSION}"]
     shutil.rmtree(OLAH_VENV, ignore_errors=True)
-    subprocess.run([_find_python(), "-m", "venv", str(OLAH_VENV)], check=True)
-    pip = [str(OLAH_VENV / "bin" / "python"), "-m", "pip", "install", "-q", "--disable-pip-version-check"]
-    subprocess.run([*pip, f"olah=={OLAH_VERSION}"], check=True, timeout=900)
+    subprocess.run([python, "-m", "venv", "--without-pip", str(OLAH_VENV)], check=True)
+    venv_python = str(OLAH_VENV / "bin" / "python")
+    fast = subprocess.run([sys.executable, "-m", "pip", "--python", venv_python, *flags], timeout=900)
+    if fast.returncode != 0:
+        shutil.rmtree(OLAH_VENV, ignore_errors=True)
+        subprocess.run([python, "-m", "venv", str(OLAH_VENV)], check=True)
+        subprocess.run([venv_python, "-m", "pip", *flags], check=True, timeout=900)
     OLAH_STAMP.write_text(f"olah=={OLAH_VERSION}\n")
     return cli
 

@@ -113,3 +113,17 @@ def warm_up() -> None:
     import lerobot.datasets.utils  # noqa: F401 - the dataset card
 
     import lerobot_play.hub  # noqa: F401
+
+
+@_flat
+def cli(argv: list[str]) -> str:
+    """Run ``lerobot-play <argv>`` in the worker; returns what it printed on stdout."""
+    import contextlib
+    import io
+
+    from lerobot_play.cli import main
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        main(argv)
+    return out.getvalue()

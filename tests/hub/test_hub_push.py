@@ -133,3 +133,18 @@ def test_stock_card_validation_is_the_trap_and_the_tripwire_sees_it(hub_client, 
     seen = tripwire.requests[before:]
     assert seen and seen[0][0] == "CONNECT" and seen[0][2].startswith("huggingface.co:443")
     del tripwire.requests[before:]  # expected here; every other test asserts none
+
+
+def test_cli_push_private_without_card(hub_client, fake_hub, tiny_checkpoint, tmp_path):
+    out = hub_client.cli(argv=["hub", "push", f"--path={tiny_checkpoint}", f"--repo_id={MODEL_REPO}",
+                               "--repo_type=model", "--revision=cli", "--tag=t1", "--private=true", "--card=false",
+                               f"--endpoint={fake_hub.url}"])  # fmt: skip
+    repo = fake_hub.repo("model", MODEL_REPO)
+    head = repo.branches["cli"]
+    assert (
+        f"pushed model {MODEL_REPO}@cli to {fake_hub.url}: commit {head} (new)" in out
+        and "tags ['t1']" in out
+    )
+    assert repo.private and repo.tags == {"t1": head}
+    assert "README.md" not in repo.commits[head].files
+    assert fake_hub.count(lambda m, h, p: p == "/api/validate-yaml") == 0
