@@ -146,3 +146,13 @@ def test_head_shapes_and_gradients():
     nll.backward()
     assert torch.isfinite(features.grad).all() and features.grad.abs().sum() > 0
     assert (dist.log_scales >= head.log_scale_min).all()
+
+
+def test_head_keeps_float32_parameters_under_bf16_autocast():
+    torch.manual_seed(0)
+    head = DiscretizedLogisticHead(in_features=16, action_dim=2, num_components=3)
+    features = torch.randn(5, 16)
+    with torch.autocast("cpu", dtype=torch.bfloat16):
+        dist = head(features.bfloat16())
+    assert dist.means.dtype == torch.float32
+    torch.testing.assert_close(dist.means, head(features.bfloat16().float()).means)

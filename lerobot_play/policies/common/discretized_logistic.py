@@ -203,8 +203,13 @@ class DiscretizedLogisticHead(nn.Module):
             bias[2].fill_(-2.0)  # initial scale ~0.14 of the normalized range
 
     def forward(self, features: Tensor) -> DiscretizedLogisticMixture:
-        """Map (..., F) features to a mixture over (..., A); parameters are computed in float32."""
-        params = self.proj(features).float()  # (..., 3*A*K)
+        """Map (..., F) features to a mixture over (..., A).
+
+        The projection runs in float32 even under bf16/fp16 autocast: a bf16 mean has ~3 significant
+        digits, about half a bin of the 256-bin grid.
+        """
+        with torch.autocast(device_type=features.device.type, enabled=False):
+            params = self.proj(features.float())  # (..., 3*A*K)
         params = params.view(*features.shape[:-1], 3, self.action_dim, self.num_components)
         logits, means, log_scales = params.unbind(dim=-3)  # each (..., A, K)
         return DiscretizedLogisticMixture(
