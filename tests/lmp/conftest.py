@@ -97,3 +97,14 @@ def tiny_policy(goal_dataset_meta):
         return make_tiny_policy(policy_type, goal_dataset_meta, **overrides)
 
     return build
+
+
+@pytest.fixture(autouse=True)
+def _one_torch_thread():
+    """Tiny models run fastest on one thread; on a shared 2-core box two spinning threads can be ~10x slower."""
+    import torch
+
+    previous = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(previous)
