@@ -12,7 +12,8 @@ requests (``CONNECT host:443`` or an absolute URI) with 403 while logging them, 
 ``HTTP(S)_PROXY`` at it sees any attempt to reach a non-loopback host such as huggingface.co.
 
 Failure injection: ``server.fail_next(kind, status, count)`` makes the next ``count`` requests of ``kind``
-(``"commit"`` or ``"lfs_put"``) answer ``status`` (and, for ``lfs_put``, not store the object).
+(``"commit"`` or ``"lfs_put"``) answer ``status`` (and, for ``lfs_put``, not store the object); status
+``DROP_CONNECTION`` (0) closes the connection with no response instead.
 """
 
 from __future__ import annotations
@@ -31,6 +32,9 @@ import yaml
 
 LFS_SUFFIXES = (".safetensors", ".parquet", ".mp4", ".bin", ".pt", ".npz", ".arrow")
 """Files stored through LFS (like the Hub's default ``.gitattributes``); others are regular git blobs."""
+
+DROP_CONNECTION = 0
+"""A failure ``status`` that closes the connection without any response, as a server that dies would."""
 
 GITATTRIBUTES = "".join(f"*{s} filter=lfs diff=lfs merge=lfs -text\n" for s in LFS_SUFFIXES).encode()
 _REPO_TYPES = {"models": "model", "datasets": "dataset", "spaces": "space"}
@@ -346,6 +350,9 @@ def _make_handler(hub: FakeHubServer) -> type[BaseHTTPRequestHandler]:
             body = self._body()
             if parts[0] == "lfs-upload" and method == "PUT":
                 failure = hub._take_failure("lfs_put")
+                if failure == DROP_CONNECTION:
+                    self.close_connection = True  # the server "dies": no response at all
+                    return None
                 if failure is not None:
                     raise _HTTPError(failure, "fake hub: injected LFS upload failure")
                 if hashlib.sha256(body).hexdigest() != oid:

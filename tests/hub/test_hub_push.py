@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from fake_hub_server import DROP_CONNECTION
 from hub_testlib import DATASET_REPO, MODEL_REPO, N_EPISODES, N_FRAMES, tree_bytes
 from hub_worker import WorkerError
 
@@ -82,8 +83,9 @@ def test_push_checkpoint_to_branch_with_tag_then_pull_by_tag(hub_client, fake_hu
         ("lfs_put", 507, 1, True),  # a non-transient LFS failure midway: the push aborts
         ("commit", 500, 1, True),  # everything uploaded, then the commit fails
         ("lfs_put", 500, 1, False),  # a transient 500: absorbed by huggingface_hub's retry
+        ("lfs_put", DROP_CONNECTION, 1, False),  # the connection dies mid-upload: retried too
     ],
-    ids=["lfs-put-507", "commit-500", "lfs-put-500-transient"],
+    ids=["lfs-put-507", "commit-500", "lfs-put-500-transient", "lfs-put-connection-dropped"],
 )
 def test_failed_push_leaves_remote_untouched_and_retry_completes(
     hub_client, fake_hub, tiny_dataset, tmp_path, kind, status, count, first_push_fails
