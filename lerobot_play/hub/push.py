@@ -22,7 +22,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from lerobot_play.hub.cards import dataset_card, model_card
-from lerobot_play.hub.endpoint import HubInputError, require_online, resolve_endpoint, xet_policy
+from lerobot_play.hub.endpoint import (
+    HubInputError,
+    is_public_endpoint,
+    require_online,
+    resolve_endpoint,
+    xet_policy,
+)
 from lerobot_play.hub.folders import (
     list_files,
     resolve_folder,
@@ -155,9 +161,12 @@ def push(
         if card_text is not None:
             _check_card(endpoint, card_text, repo_type, token)
             card_note = f"generated, validated by {endpoint}/api/validate-yaml"
-            logger.info(
-                "hub push: card README.md validated by %s/api/validate-yaml (not huggingface.co)", endpoint
+            where = (
+                ""
+                if is_public_endpoint(endpoint)
+                else " (the configured mirror; nothing sent to huggingface.co)"
             )
+            logger.info("hub push: card README.md validated by %s/api/validate-yaml%s", endpoint, where)
 
         message = commit_message or f"lerobot-play hub push: {repo_type} {folder.name}"
         info = api.create_commit(
