@@ -1,0 +1,171 @@
+"""Stock CLIs end to end: lerobot-train a tiny LMP on a source-selected subset, lerobot-eval it on two
+Playroom tasks, then ``lerobot-play eval-report`` on the real eval_info.json."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from lerobot_play.policies.common.sources import episodes_with_sources
+
+BIN = Path(sys.executable).parent
+CLI_TIMEOUT_S = 300
+EVAL_TASKS = ("open_drawer", "push_red")
+
+
+def _run(args: list[str]) -> subprocess.CompletedProcess:
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}  # tiny models: one thread is faster on a shared box
+    out = subprocess.run(args, capture_output=True, text=True, timeout=CLI_TIMEOUT_S, env=env)
+    assert out.returncode == 0, f"{args[0]} failed:\n{out.stdout[-3000:]}\n{out.stderr[-5000:]}"
+    return out
+
+
+@pytest.fixture(scope="module")
+def trained_lmp(goal_dataset_root, tmp_path_factory) -> Path:
+    out_dir = tmp_path_factory.mktemp("lmp_train") / "out"
+    episodes = episodes_with_sources(goal_dataset_root, ["human", "cloned"])
+    _run(
+        [
+            str(BIN / "lerobot-train"),
+            "--policy.type=lmp",
+            "--dataset.repo_id=local/lmp_test",
+            f"--dataset.root={goal_dataset_root}",
+            f"--dataset.episodes={json.dumps(episodes)}",
+            "--dataset.video_backend=pyav",
+            "--policy.device=cpu",
+            "--policy.push_to_hub=false",
+            "--policy.decoder_hidden_size=16",
+            "--policy.decoder_num_layers=1",
+            "--policy.num_mixture_components=2",
+            "--policy.latent_dim=4",
+            "--policy.posterior_hidden_size=8",
+            "--policy.prior_hidden_size=8",
+            "--policy.prior_num_layers=1",
+            "--policy.window_min_length=8",
+            "--policy.window_max_length=16",
+            "--policy.drop_n_last_frames=7",
+            "--policy.kl_warmup_steps=2",
+            "--policy.replan_every=4",
+            "--steps=3",
+            "--batch_size=4",
+            "--num_workers=0",
+            "--save_freq=3",
+            "--log_freq=1",
+            "--env_eval_freq=0",
+            "--wandb.enable=false",
+            f"--output_dir={out_dir}",
+        ]
+    )
+    return out_dir / "checkpoints" / "last" / "pretrained_model"
+
+
+def test_lerobot_train_lmp_checkpoint(trained_lmp):
+    from lerobot_play.policies.lmp.modeling_lmp import LMPPolicy
+
+    config = json.loads((trained_lmp / "config.json").read_text())
+    assert config["type"] == "lmp" and config["latent_dim"] == 4
+    steps = json.loads((trained_lmp / "policy_preprocessor.json").read_text())["steps"]
+    names = [s["registry_name"] for s in steps]
+    assert (
+        names.index("play_goal_pack") < names.index("normalizer_processor") < names.index("play_goal_unpack")
+    )
+    policy = LMPPolicy.from_pretrained(trained_lmp)
+    assert int(policy.train_steps) == 3  # update() ran after every optimizer step
+    assert policy.kl_weight == policy.config.kl_beta
+
+
+def _eval_report_checks(eval_dir: Path) -> None:
+    out = _run([str(BIN / "lerobot-play"), "eval-report", f"--eval_info={eval_dir / 'eval_info.json'}"])
+    report = (eval_dir / "eval_report.md").read_text()
+    for name in EVAL_TASKS:
+        assert f"| {name} |" in report
+    assert "2-task average" in report and "eval_report.png" in out.stdout
+    assert (eval_dir / "eval_report.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _instance(task: str, seed: int):
+    """A held-out-style task instance made in the test: a start sample and a goal 2 cm further up."""
+    import numpy as np
+
+    from lerobot_play.envs.playroom.env import PlayroomEnv
+
+    env = PlayroomEnv(task=task, render_mode=None)
+    obs, _ = env.reset(seed=seed)
+    goal = env.physics.observation_vector().copy()
+    goal[2] += 0.02  # end-effector z (m)
+    instance = env.make_instance(goal=np.asarray(goal))
+    env.close()
+    return instance
+
+
+def test_stock_eval_loop_with_goal_instances_then_eval_report(trained_lmp, tmp_path):
+    """Stock lerobot-eval's ``eval_policy_all`` (the loop the CLI runs) on real Playroom envs that carry
+    a goal: the CLI itself needs the held-out suite module, which this checkout may not have."""
+    from functools import partial
+
+    import gymnasium as gym
+    from gymnasium.vector import AutoresetMode
+    from lerobot.envs.factory import make_env_pre_post_processors
+    from lerobot.envs.utils import freeze_after_episode_end
+    from lerobot.policies.factory import make_pre_post_processors
+    from lerobot.scripts.lerobot_eval import eval_policy_all
+
+    from lerobot_play.envs.playroom.config import TASK_NAMES, PlayroomEnvConfig
+    from lerobot_play.envs.playroom.env import PlayroomEnv
+    from lerobot_play.policies.lmp.modeling_lmp import LMPPolicy
+
+    env_cfg = PlayroomEnvConfig(task=",".join(EVAL_TASKS), episode_length=6, include_goal=False)
+    kwargs = {**env_cfg.gym_kwargs, "include_goal": True, "render_mode": None}
+    envs = {
+        "playroom": {
+            TASK_NAMES.index(name): gym.vector.SyncVectorEnv(
+                [
+                    freeze_after_episode_end(
+                        partial(PlayroomEnv, task=name, instances=[_instance(name, i)], **kwargs)
+                    )
+                ],
+                autoreset_mode=AutoresetMode.SAME_STEP,
+            )
+            for i, name in enumerate(EVAL_TASKS)
+        }
+    }
+    policy = LMPPolicy.from_pretrained(trained_lmp)
+    overrides = {"device_processor": {"device": "cpu"}, "rename_observations_processor": {"rename_map": {}}}
+    pre, post = make_pre_post_processors(policy.config, str(trained_lmp), preprocessor_overrides=overrides)
+    env_pre, env_post = make_env_pre_post_processors(env_cfg=env_cfg, policy_cfg=policy.config)
+    info = eval_policy_all(envs, policy, env_pre, env_post, pre, post, n_episodes=1, start_seed=0)
+    assert info["overall"]["n_episodes"] == len(EVAL_TASKS)
+    eval_dir = tmp_path / "eval"
+    eval_dir.mkdir()
+    (eval_dir / "eval_info.json").write_text(json.dumps(info, indent=2))  # as lerobot-eval writes it
+    _eval_report_checks(eval_dir)
+
+
+def test_lerobot_eval_cli_two_tasks_then_eval_report(trained_lmp, tmp_path):
+    from lerobot_play.envs.playroom.config import PlayroomEnvConfig
+
+    if not PlayroomEnvConfig.suite_available():
+        pytest.skip(
+            "goal-conditioned lerobot-eval needs the held-out suite (lerobot_play.envs.playroom.suite)"
+        )
+    eval_dir = tmp_path / "eval"
+    _run(
+        [
+            str(BIN / "lerobot-eval"),
+            f"--policy.path={trained_lmp}",
+            "--env.type=playroom",
+            f"--env.task={','.join(EVAL_TASKS)}",
+            "--env.episode_length=6",
+            "--eval.n_episodes=1",
+            "--eval.batch_size=1",
+            "--eval.use_async_envs=false",
+            "--policy.device=cpu",
+            f"--output_dir={eval_dir}",
+        ]
+    )
+    info = json.loads((eval_dir / "eval_info.json").read_text())
+    assert info["overall"]["n_episodes"] == len(EVAL_TASKS)
+    _eval_report_checks(eval_dir)
