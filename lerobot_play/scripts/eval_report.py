@@ -8,6 +8,7 @@ directory of ``eval_info.json``).
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,7 +47,10 @@ class EvalReportConfig:
 
 
 def main(argv: list[str]) -> None:
-    cfg = draccus.parse(config_class=EvalReportConfig, args=argv)
+    try:
+        cfg = draccus.parse(config_class=EvalReportConfig, args=argv)
+    except draccus.utils.ParsingError as err:  # draccus wraps our ValueError: show its message, not a trace
+        sys.exit(f"lerobot-play eval-report: {err.__cause__ or err}")
     md_path, png_path = write_report(cfg.eval_info, cfg.output_dir, cfg.interval, cfg.confidence)
     print(md_path.read_text())
     print(f"wrote {md_path} and {png_path}")
