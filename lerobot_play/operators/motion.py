@@ -21,6 +21,7 @@ import numpy as np
 
 from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import layout
+from lerobot_play.envs.playroom.state import euler_xyz_to_matrix
 
 DT = 1.0 / F.FPS
 """Control period (s)."""
@@ -28,6 +29,10 @@ MAX_POS_LEAD = 0.05
 """Controller leash of the position target to the actual end effector, per axis (m) (controller.py)."""
 MAX_FINGER_LEAD = 0.012
 """Controller leash of the finger targets to the actual opening (m) (controller.py)."""
+MAX_ROT_LEAD = 0.35
+"""Controller leash of the orientation target to the actual orientation (rad) (controller.py)."""
+ROT_STEP = 0.06
+"""Largest orientation correction per step and axis (rad); the action bound is 0.1."""
 TREMOR_SIGMA = 0.0012
 """Stationary standard deviation of the positional tremor (m per step)."""
 TREMOR_TAU_S = 0.25
@@ -80,7 +85,10 @@ class Hand:
         self.tremor = OUNoise(rng, 3, TREMOR_SIGMA, TREMOR_TAU_S)
         self.yaw_tremor = OUNoise(rng, 1, YAW_TREMOR_SIGMA, TREMOR_TAU_S)
         self.target = np.zeros(3)
-        self.yaw = 0.0
+        self.yaw = 0.0  # yaw setpoint of the gripper (pointing down), rad about world z
+        self.target_rot = np.eye(3)  # mirror of the controller's orientation target (relative to home)
+        self.actual_rot = np.eye(3)
+        self.orientation_override: np.ndarray | None = None  # hold this orientation instead of "down + yaw"
         self.finger_target = np.zeros(2)
         self.ee = np.zeros(3)
         self.ee_yaw = 0.0
@@ -92,21 +100,35 @@ class Hand:
         self.ee = np.asarray(agent_pos[0:3], dtype=np.float64)
         self.ee_yaw = float(agent_pos[5])
         self.fingers_now = np.asarray(agent_pos[6:8], dtype=np.float64)
+        self.actual_rot = euler_xyz_to_matrix(agent_pos[3:6])
         if reset:
             self.target = self.ee.copy()
             self.yaw = self.ee_yaw
+            self.target_rot = self.actual_rot.copy()
+            self.orientation_override = None
             self.finger_target = self.fingers_now.copy()
 
-    def _emit(self, d_pos: np.ndarray, d_yaw: float, d_fingers: np.ndarray) -> Action:
+    def _emit(
+        self, d_pos: np.ndarray, d_yaw: float, d_fingers: np.ndarray, rotvec: np.ndarray | None = None
+    ) -> Action:
+        """One action: position delta, yaw-setpoint change (or a raw rotation), finger deltas."""
         action = np.zeros(F.ACTION_DIM, dtype=np.float32)
         action[0:3] = d_pos
-        action[5] = d_yaw
+        self.yaw = wrap_angle(self.yaw + d_yaw)
+        if rotvec is None:  # steer the orientation target to "pointing down, at the yaw setpoint"
+            desired = self.orientation_override if self.orientation_override is not None else _rot_z(self.yaw)
+            rotvec = np.clip(_log_rot(desired @ self.target_rot.T), -ROT_STEP, ROT_STEP)
+        action[3:6] = rotvec
         action[6:8] = d_fingers
         np.clip(action, F.ACTION_LOW, F.ACTION_HIGH, out=action)
         # mirror the controller (it uses the same end-effector reading the next step sees)
         self.target = np.clip(self.target + action[0:3], layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
         self.target = np.clip(self.target, self.ee - MAX_POS_LEAD, self.ee + MAX_POS_LEAD)
-        self.yaw = wrap_angle(self.yaw + float(action[5]))
+        self.target_rot = _exp_rot(action[3:6].astype(np.float64)) @ self.target_rot
+        lead = _log_rot(self.target_rot @ self.actual_rot.T)
+        angle = float(np.linalg.norm(lead))
+        if angle > MAX_ROT_LEAD:
+            self.target_rot = _exp_rot(lead * (MAX_ROT_LEAD / angle)) @ self.actual_rot
         f = self.finger_target + action[6:8]
         f = np.clip(f, self.fingers_now - MAX_FINGER_LEAD, self.fingers_now + MAX_FINGER_LEAD)
         self.finger_target = np.clip(f, *layout.FINGER_RANGE)
@@ -125,16 +147,11 @@ class Hand:
         return float(np.clip(err, -rate * DT, rate * DT)) + tremor * 0.3
 
     def emit_rotation(self, rotvec: np.ndarray) -> Action:
-        """One step that turns the gripper by the world-frame rotation vector ``rotvec`` (rad) in place.
-
-        The yaw mirror is not updated (the rotation is not about z); call :meth:`resync_yaw` afterwards.
-        """
-        action = self._emit(self.tremor(0.3), 0.0, np.zeros(2))
-        action[3:6] = np.clip(rotvec, F.ACTION_LOW[3:6], F.ACTION_HIGH[3:6])
-        return action
+        """One step that turns the gripper by the world-frame rotation vector ``rotvec`` (rad) in place."""
+        return self._emit(self.tremor(0.3), 0.0, np.zeros(2), rotvec=np.asarray(rotvec, dtype=np.float64))
 
     def resync_yaw(self) -> None:
-        """Take the measured gripper yaw as the yaw target (after non-yaw rotations)."""
+        """Take the measured gripper yaw as the yaw setpoint (after non-yaw rotations)."""
         self.yaw = self.ee_yaw
 
     # ------------------------------------------------------------------ primitives
@@ -203,3 +220,31 @@ class Hand:
         while t < max_s and abs(wrap_angle(yaw - self.yaw)) > 0.03:
             yield self._emit(self.tremor(0.4), self._yaw_step(yaw, rate), np.zeros(2))
             t += DT
+
+
+def _rot_z(yaw: float) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _exp_rot(v: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a rotation vector (Rodrigues)."""
+    angle = float(np.linalg.norm(v))
+    if angle < 1e-12:
+        return np.eye(3)
+    k = v / angle
+    kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * kx + (1.0 - np.cos(angle)) * (kx @ kx)
+
+
+def _log_rot(r: np.ndarray) -> np.ndarray:
+    """Rotation vector of a rotation matrix (angle in [0, pi])."""
+    cos = float(np.clip((np.trace(r) - 1.0) / 2.0, -1.0, 1.0))
+    angle = float(np.arccos(cos))
+    if angle < 1e-9:
+        return np.zeros(3)
+    if angle > np.pi - 1e-6:  # axis from the symmetric part
+        axis = np.sqrt(np.clip((np.diag(r) + 1.0) / 2.0, 0.0, None))
+        return axis * angle
+    w = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    return w * (angle / (2.0 * np.sin(angle)))

@@ -37,6 +37,9 @@ RETRY_PROB = 0.6
 """Chance that an abandoned attempt is retried right away."""
 FAILURE_DISCOUNT = 0.35
 """Choice-weight factor per consecutive failed attempt of a behaviour (frustration: try something else)."""
+SUCCESS_CHECK_STEPS = 4
+"""Steps between checks whether the attempt in progress has achieved a task (transients such as a
+button press count)."""
 MAX_BEHAVIOUR_S = 10.0
 """A behaviour that runs longer than this is cut off (s)."""
 _FPS = 30
@@ -82,6 +85,7 @@ class PlayOperator:
     _last: _Option | None = None
     _fails: Counter = field(default_factory=Counter)
     _behaviour_start: SceneState | None = None
+    _succeeded: bool = False
 
     def __post_init__(self) -> None:
         self.rng = np.random.default_rng(self.seed)
@@ -114,6 +118,8 @@ class PlayOperator:
     # ------------------------------------------------------------------ internals
     def _next(self) -> np.ndarray | None:
         self._steps_in_behaviour += 1
+        if self._last.is_task and not self._succeeded and self._steps_in_behaviour % SUCCESS_CHECK_STEPS == 0:
+            self._succeeded = bool(achieved_tasks(self._behaviour_start, self.ctx.scene))
         if self._steps_in_behaviour > self._budget:
             self._finish(abandoned=True)
             return None
@@ -129,6 +135,7 @@ class PlayOperator:
         self._last = option
         self._gen = option.make(self.ctx)
         self._behaviour_start = self.ctx.scene
+        self._succeeded = False
         self._steps_in_behaviour = 0
         full = int(MAX_BEHAVIOUR_S * _FPS)
         abandon = option.is_task and self.rng.random() < ABANDON_PROB
@@ -137,8 +144,10 @@ class PlayOperator:
     def _finish(self, abandoned: bool) -> None:
         self._gen = None
         if self._last is not None and self._last.is_task:
-            if achieved_tasks(self._behaviour_start, self.ctx.scene):
-                self._fails.clear()  # the scene changed: everything is worth trying again
+            if self._succeeded or achieved_tasks(self._behaviour_start, self.ctx.scene):
+                self._fails[self._last.name] = 0
+                for name in self._fails:  # the scene changed: other failures are worth retrying sooner
+                    self._fails[name] //= 2
             else:
                 self._fails[self._last.name] += 1
         if abandoned and self._last is not None and self.rng.random() < RETRY_PROB:
@@ -159,15 +168,15 @@ class PlayOperator:
         if held:
             return [
                 _Option("place_on_desk", sk.place_on_desk, 2.0),
-                _Option("place_near_drawer", lambda c: sk.place_on_desk(c, near_drawer=True), 0.8),
+                _Option("place_near_drawer", lambda c: sk.place_on_desk(c, near_drawer=True), 1.2),
                 _Option("put_into_shelf", sk.put_into_shelf, 2.0 * (not _in_shelf(s))),
-                _Option("drop_into_drawer", sk.drop_into_drawer, 1.5 * (s.drawer > 0.1)),
-                _Option("stand_up", sk.stand_up, 1.5 * (s.block_long_axis_up() < 0.3)),
+                _Option("drop_into_drawer", sk.drop_into_drawer, 2.5 * (s.drawer > 0.1)),
+                _Option("stand_up", sk.stand_up, 2.0 * (s.block_long_axis_up() < 0.3)),
                 _Option("wave_block", fp.wave_block, 0.6 * free, is_task=False),
             ]
         on_desk = _on_desk(s)
         upright = s.block_long_axis_up() > 0.7
-        reachable = on_desk or _in_shelf(s) or (_in_drawer(s) and s.drawer > 0.1)
+        reachable = on_desk or _in_shelf(s) or (_in_drawer(s) and s.drawer > 0.1 and _graspable_in_drawer(s))
         return [
             _Option("push_red", lambda c: sk.push_button(c, 0), 1.0),
             _Option("push_green", lambda c: sk.push_button(c, 1), 1.0),
@@ -207,6 +216,12 @@ def _in_shelf(s: SceneState) -> bool:
 
 def _in_drawer(s: SceneState) -> bool:
     return s.block_pos[2] < -0.02
+
+
+def _graspable_in_drawer(s: SceneState) -> bool:
+    """In the drawer the palm only fits between the side walls with the fingers closing along x, so the
+    block's long axis must lie roughly along y."""
+    return abs(float(s.block_yaw_axis()[1])) > 0.7
 
 
 def _sweepable(s: SceneState) -> bool:

@@ -36,6 +36,8 @@ HOLD_WIDTH = (0.03, 0.07)
 DOOR_PUSH_BELOW_TOP = 0.045
 """End-effector height below the door handle's top when pushing it: the pads press the bar's upper part,
 the palm stays above the handle's upper post (m)."""
+STAND_UP_RETREAT = 0.12
+"""How far the hand backs off a block it has just stood up, before turning the wrist back (m)."""
 DRAWER_DROP_Z = -0.025
 """End-effector height when letting go of the block in the drawer (palm above the drawer walls) (m)."""
 
@@ -120,14 +122,19 @@ def move_drawer(ctx: OperatorContext, opening: float) -> Motion:
     yield from ctx.hand.move_to(_xyz(hook[0], ctx.hand.ee[1], 0.12), speed, tol=0.02)
 
 
+def _mostly(ctx: OperatorContext, full: float, partial: tuple[float, float], p_full: float = 0.7) -> float:
+    """``full`` with probability ``p_full``, else a partial amount drawn from ``partial``."""
+    return full if ctx.rng.random() < p_full else float(ctx.rng.uniform(*partial))
+
+
 def open_drawer(ctx: OperatorContext) -> Motion:
-    """Pull the drawer open by a per-attempt amount (sometimes only part way)."""
-    yield from move_drawer(ctx, ctx.rng.uniform(0.06, layout.DRAWER_TRAVEL))
+    """Pull the drawer open, usually all the way, sometimes only part way."""
+    yield from move_drawer(ctx, _mostly(ctx, layout.DRAWER_TRAVEL, (0.05, layout.DRAWER_TRAVEL)))
 
 
 def close_drawer(ctx: OperatorContext) -> Motion:
     """Push the drawer closed (sometimes not quite)."""
-    yield from move_drawer(ctx, ctx.rng.choice([0.0, 0.0, 0.0, ctx.rng.uniform(0.0, 0.04)]))
+    yield from move_drawer(ctx, _mostly(ctx, 0.0, (0.0, 0.05), p_full=0.8))
 
 
 # ---------------------------------------------------------------------------------------------- door
@@ -147,12 +154,12 @@ def move_door(ctx: OperatorContext, position: float) -> Motion:
 
 def open_sliding(ctx: OperatorContext) -> Motion:
     """Slide the door to the right (open), usually all the way."""
-    yield from move_door(ctx, ctx.rng.choice([layout.DOOR_TRAVEL, ctx.rng.uniform(0.15, layout.DOOR_TRAVEL)]))
+    yield from move_door(ctx, _mostly(ctx, layout.DOOR_TRAVEL, (0.12, layout.DOOR_TRAVEL)))
 
 
 def close_sliding(ctx: OperatorContext) -> Motion:
-    """Slide the door back to the left (closed)."""
-    yield from move_door(ctx, ctx.rng.choice([0.0, ctx.rng.uniform(0.0, 0.06)]))
+    """Slide the door back to the left (closed), usually all the way."""
+    yield from move_door(ctx, _mostly(ctx, 0.0, (0.0, 0.08)))
 
 
 # ---------------------------------------------------------------------------------------------- block
@@ -240,10 +247,14 @@ def stand_up(ctx: OperatorContext) -> Motion:
     yield from hand.move_to(_xyz(*hand.ee[:2], 0.16), _speed(ctx), tol=0.02)
     for _ in range(30):  # 90 degrees in 1 s about the closing axis (the long axis turns vertical)
         yield hand.emit_rotation(sign * axis * (np.pi / 2) / 30)
+    hand.orientation_override = hand.target_rot.copy()  # keep the wrist pitched while lowering
     yield from hand.move_to(_xyz(*hand.ee[:2], layout.BLOCK_UPRIGHT_Z + 0.01), 0.1, tol=0.01, max_s=2.5)
     yield from hand.fingers(OPEN)
-    back = hand.ee - 0.08 * np.array([*np.cross(axis, [0, 0, 1])[:2], 0.0]) * sign
-    yield from hand.move_to(_xyz(back[0], back[1], hand.ee[2] + 0.02), 0.12, tol=0.02, max_s=2.0)
+    # the fingers now point along -sign (axis x z): back off the other way, then up, before turning back
+    back = hand.ee + STAND_UP_RETREAT * sign * np.cross(axis, [0.0, 0.0, 1.0])
+    yield from hand.move_to(_xyz(back[0], back[1], hand.ee[2]), 0.12, tol=0.02, max_s=2.0)
+    yield from hand.move_to(_xyz(back[0], back[1], hand.ee[2] + 0.06), 0.12, tol=0.02, max_s=2.0)
+    hand.orientation_override = None
     for _ in range(30):
         yield hand.emit_rotation(-sign * axis * (np.pi / 2) / 30)
     hand.resync_yaw()
