@@ -93,9 +93,16 @@ class DeltaEEController:
         self.finger_target[:] = p.finger_qpos()
 
     def apply(self, action: np.ndarray) -> None:
-        """Turn one finite 8-D action into actuator targets; out-of-bound values are clipped."""
+        """Turn one 8-D action into actuator targets; out-of-bound values are clipped.
+
+        Raises:
+            ValueError: if an entry is NaN or infinite (nothing is changed then).
+        """
         lo, hi = self._act_lo, self._act_hi
-        a = [min(max(float(action[i]), lo[i]), hi[i]) for i in range(8)]
+        a = action.tolist() if isinstance(action, np.ndarray) else [float(v) for v in action]
+        if not all(map(math.isfinite, a)):
+            raise ValueError(f"action: expected finite values, got {a}")
+        a = [min(max(a[i], lo[i]), hi[i]) for i in range(8)]
         p = self.physics
         ee = p.ee_pos()
         err = self._err

@@ -214,9 +214,7 @@ class PlayroomEnv(gym.Env):
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (F.ACTION_DIM,):
             raise ValueError(f"action: expected shape ({F.ACTION_DIM},), got {a.shape}")
-        if not np.isfinite(a).all():
-            raise ValueError(f"action: expected finite values, got {a.tolist()}")
-        self.controller.apply(a)
+        self.controller.apply(a)  # raises ValueError on NaN/inf
         self.physics.step()
         self._elapsed += 1
         obs = self._observe()
@@ -250,7 +248,7 @@ class PlayroomEnv(gym.Env):
             "is_success": bool(success),
             "physics_unstable": bool(reason),
             "unstable_reason": reason,
-            "lights": np.array(self.physics.lights()),
+            "lights": self.physics.lights_array(),
         }
 
     # ------------------------------------------------------------------ helpers

@@ -93,6 +93,7 @@ class PlayroomPhysics:
         self._warning = d.warning
         self._arm_q = d.qpos[self._arm_qslice]
         self._finger_q = d.qpos[self._finger_qslice]
+        self._button_q = d.qpos[_contiguous(self.button_qadr, "button qpos")]
         self.reset_home()
 
     # ---------------------------------------------------------------- state
@@ -143,9 +144,11 @@ class PlayroomPhysics:
 
     def _update_buttons(self) -> None:
         u = self._userdata
-        q = self._qpos
-        for i, adr in enumerate(self.button_qadr):
-            depth = q[adr]
+        depths = self._button_q.tolist()
+        if max(depths) < layout.BUTTON_RELEASE_DEPTH and not any(u[_LATCHES].tolist()):
+            return  # fast path: every button up and re-armed
+        for i in range(3):
+            depth = depths[i]
             if u[3 + i] == 0.0:
                 if depth > layout.BUTTON_PRESS_DEPTH:
                     u[3 + i] = 1.0
@@ -167,14 +170,13 @@ class PlayroomPhysics:
     def instability(self) -> str:
         """Why the simulation is not trustworthy now ('' if it is): NaN, MuJoCo warnings, block out of scene."""
         d = self.data
-        warnings = int(self._warning.number.sum())
+        warnings = sum(self._warning.number.tolist())
         if warnings != self._warnings_seen:
             self._warnings_seen = warnings
             names = [mujoco.mjtWarning(i).name for i, n in enumerate(d.warning.number) if n > 0]
             return f"MuJoCo warnings {names}"
-        q = self._qpos
         a = self.block_qadr
-        x, y, z = q[a], q[a + 1], q[a + 2]
+        x, y, z = self._qpos[a : a + 3].tolist()
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             return "non-finite block position"
         lo, hi = layout.SCENE_LOW, layout.SCENE_HIGH
@@ -293,6 +295,10 @@ class PlayroomPhysics:
         """Red, green, blue light states."""
         u = self._userdata
         return bool(u[0] > 0.5), bool(u[1] > 0.5), bool(u[2] > 0.5)
+
+    def lights_array(self) -> np.ndarray:
+        """Red, green, blue light states as a new bool array."""
+        return self._userdata[_LIGHTS] > 0.5
 
     def set_lights(self, lights: tuple[bool, bool, bool] | np.ndarray) -> None:
         """Switch the three lights (red, green, blue) on/off (does not press any button)."""
