@@ -186,3 +186,20 @@ def test_block_leaving_the_scene_is_reported_not_silent():
     strict.physics.set_block_pose([3.0, 0.0, 0.5], [1, 0, 0, 0])
     with pytest.raises(PhysicsUnstableError, match="left the scene"):
         strict.step(np.zeros(8))
+
+
+@pytest.mark.parametrize(
+    "task,edit",
+    [
+        ("open_drawer", lambda p: p.set_fixtures(p.door_position(), 0.13)),
+        ("close_sliding", lambda p: p.set_fixtures(0.0, p.drawer_position())),
+    ],
+    ids=["open_drawer", "close_sliding"],
+)
+def test_setting_the_goal_state_makes_the_task_succeed(task, edit):
+    env = PlayroomEnv(task=task)
+    env.reset(seed=4)
+    edit(env.physics)
+    env.physics.forward()
+    _, reward, terminated, _, info = env.step(np.zeros(8))
+    assert info["is_success"] and reward == 1.0 and terminated
