@@ -25,6 +25,12 @@ from lerobot_play.envs.playroom.solvers.fixtures import (
     OpenSlidingSolver,
 )
 from lerobot_play.envs.playroom.solvers.grasping import GraspFlatSolver, GraspLiftSolver, GraspUprightSolver
+from lerobot_play.envs.playroom.solvers.pushing import (
+    KnockSolver,
+    SweepLeftSolver,
+    SweepRightSolver,
+    SweepSolver,
+)
 
 _ALL: tuple[type[ScriptedSolver], ...] = (
     GraspLiftSolver,
@@ -34,9 +40,13 @@ _ALL: tuple[type[ScriptedSolver], ...] = (
     CloseDrawerSolver,
     OpenSlidingSolver,
     CloseSlidingSolver,
+    KnockSolver,
+    SweepSolver,
     PushRedSolver,
     PushGreenSolver,
     PushBlueSolver,
+    SweepLeftSolver,
+    SweepRightSolver,
 )
 
 SOLVERS: dict[str, type[ScriptedSolver]] = {cls.task: cls for cls in _ALL}

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from lerobot_play.envs.playroom.solvers.base import ScriptedSolver
-from lerobot_play.envs.playroom.solvers.motion import Motion, wrap_angle
+from lerobot_play.envs.playroom.solvers.motion import YAW_TOL, Motion, wrap_angle
 from lerobot_play.envs.playroom.state import SceneState
 
 FINGERTIP_BELOW_EE = 0.015
@@ -18,6 +18,10 @@ PALM_ABOVE_EE = 0.09
 """The palm's lower face is this far above the end-effector point (m)."""
 PAD_THICKNESS = 0.01
 """Thickness of one finger pad along the closing axis (m); closed fingers are 2 pads thick."""
+PALM_HALF_LENGTH = 0.065
+"""Half length of the palm along the closing axis (m)."""
+PALM_HALF_WIDTH = 0.025
+"""Half width of the palm across the closing axis (m)."""
 PAD_WIDTH = 0.024
 """Width of a finger pad across the closing axis (m)."""
 TRAVEL_Z = 0.20
@@ -28,6 +32,8 @@ CLOSED = 0.0
 """Closed fingers (m)."""
 HOLD_SUM = (0.035, 0.065)
 """Sum of the finger openings when squeezing the 0.05 m block (m), as in the task predicates."""
+MAX_YAW = np.pi - 0.15
+"""Largest gripper yaw magnitude a solver commands (rad): keeps clear of the +-pi wrap of the yaw reading."""
 HOLD_DISTANCE = 0.05
 """End-effector to block-centre distance within which the block counts as in the hand (m)."""
 
@@ -35,6 +41,15 @@ HOLD_DISTANCE = 0.05
 def xyz(x: float, y: float, z: float) -> np.ndarray:
     """A float64 3-vector."""
     return np.array([x, y, z], dtype=np.float64)
+
+
+def hand_half_extent_x(yaw: float, opening: float) -> float:
+    """Half extent along world x of the hand pointing down (palm and pads) at gripper ``yaw`` with both
+    fingers at ``opening`` (m); the hand closes along (-sin yaw, cos yaw)."""
+    c, s = abs(float(np.cos(yaw))), abs(float(np.sin(yaw)))
+    palm = PALM_HALF_LENGTH * s + PALM_HALF_WIDTH * c
+    pads = (opening + PAD_THICKNESS) * s + 0.5 * PAD_WIDTH * c
+    return max(palm, pads)
 
 
 def travel(
@@ -47,28 +62,40 @@ def travel(
     fingers: float | None = None,
     descent_speed: float | None = None,
     tol: float = 0.01,
+    yaw_tol: float = YAW_TOL,
 ) -> Motion:
     """Go up to ``clear_z`` (if lower), across, then down to ``point``; yaw and fingers move on the way."""
     m = solver.mover
     point = np.asarray(point, dtype=np.float64)
     high = max(clear_z, float(point[2]))
     if m.ee[2] < high - 0.03 and float(np.linalg.norm(point[:2] - m.ee[:2])) > 0.03:
-        yield from m.move_to(xyz(*m.ee[:2], high), speed, tol=0.025, fingers=fingers, yaw=yaw)
+        yield from m.move_to(
+            xyz(*m.ee[:2], high), speed, tol=0.025, fingers=fingers, yaw=yaw, yaw_tol=yaw_tol
+        )
     if float(np.linalg.norm(point[:2] - m.ee[:2])) > 0.01:
-        yield from m.move_to(xyz(*point[:2], high), speed, tol=0.015, fingers=fingers, yaw=yaw)
+        yield from m.move_to(
+            xyz(*point[:2], high), speed, tol=0.015, fingers=fingers, yaw=yaw, yaw_tol=yaw_tol
+        )
     reached = yield from m.move_to(
-        point, descent_speed or 0.6 * speed, tol=tol, fingers=fingers, yaw=yaw, max_steps=90
+        point, descent_speed or 0.6 * speed, tol=tol, fingers=fingers, yaw=yaw, yaw_tol=yaw_tol, max_steps=90
     )
     return reached
 
 
-def closing_yaw(axis_xy: np.ndarray, current: float) -> float:
-    """Gripper yaw (rad, in [-pi/2, pi/2]) whose fingers close along the desk direction ``axis_xy``,
-    nearest to ``current`` (the fingers close along (-sin yaw, cos yaw))."""
+def natural_yaw(at_xy: np.ndarray) -> float:
+    """The gripper yaw (rad, relative to home) that keeps the wrist joint near the middle of its range at
+    the desk point ``at_xy``: the base turns by ~atan2(y, x) there, and yaw ~ base turn - wrist angle."""
+    return float(np.arctan2(at_xy[1], at_xy[0]))
+
+
+def closing_yaw(axis_xy: np.ndarray, at_xy: np.ndarray) -> float:
+    """Gripper yaw (rad) whose fingers close along the desk direction ``axis_xy`` (the fingers close along
+    (-sin yaw, cos yaw)), of the two symmetric choices the one nearest :func:`natural_yaw` at ``at_xy``."""
     base = float(np.arctan2(-axis_xy[0], axis_xy[1]))
+    preferred = natural_yaw(at_xy)
     candidates = [wrap_angle(base + k * np.pi) for k in (-1, 0, 1)]
-    candidates = [c for c in candidates if abs(c) <= np.pi / 2 + 1e-6] or [wrap_angle(base)]
-    return min(candidates, key=lambda c: abs(wrap_angle(c - current)))
+    candidates = [c for c in candidates if abs(c) <= MAX_YAW] or [wrap_angle(base)]
+    return min(candidates, key=lambda c: abs(c - preferred))
 
 
 def grasp_axis(scene: SceneState) -> np.ndarray:

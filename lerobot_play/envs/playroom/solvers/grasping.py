@@ -85,7 +85,7 @@ def _in_drawer(solver: ScriptedSolver) -> bool:
 def grasp_point(solver: ScriptedSolver, p: GraspParams) -> tuple[np.ndarray, float, float]:
     """Where to put the end effector to grasp the block now: (point, gripper yaw, finger opening)."""
     s = solver.scene
-    yaw = closing_yaw(grasp_axis(s), solver.mover.yaw)
+    yaw = closing_yaw(grasp_axis(s), s.block_pos[:2])
     if s.block_long_axis_up() > 0.7:
         point = s.block_pos + xyz(0.0, 0.0, UPRIGHT_GRASP_ABOVE_CENTRE + p.height)
         return point, yaw, OPEN

@@ -40,7 +40,7 @@ FINGER_RATE = 0.12
 """Default finger speed (m/s per finger); the action bound allows 0.15 m/s."""
 STALL_STEPS = 10
 """A move whose end effector advanced less than ``STALL_DIST`` in this many steps is blocked (steps)."""
-STALL_DIST = 0.003
+STALL_DIST = 0.005
 """See ``STALL_STEPS`` (m)."""
 TREMOR_TAU_S = 0.25
 """Correlation time of the optional tremor (s)."""
@@ -139,6 +139,7 @@ class Mover:
         fingers: float | None = None,
         finger_rate: float = FINGER_RATE,
         tol: float = ARRIVE_TOL,
+        yaw_tol: float = YAW_TOL,
         max_steps: int = 120,
         until: Callable[[], bool] | None = None,
         stall: bool = True,
@@ -146,7 +147,7 @@ class Mover:
         """Move the end effector to ``goal`` (m) at peak ``speed`` (m/s) with a trapezoidal speed profile.
 
         Returns True when the end effector is within ``tol`` of the goal (and the yaw within
-        :data:`YAW_TOL`), or when ``until()`` became true; False after ``max_steps`` or, with ``stall``,
+        ``yaw_tol``), or when ``until()`` became true; False after ``max_steps`` or, with ``stall``,
         when the commanded point is reached but the hand stopped short (blocked by contact).
         """
         goal = np.clip(np.asarray(goal, dtype=np.float64), layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
@@ -157,7 +158,7 @@ class Mover:
                 return True
             err = goal - self.target
             dist = float(np.linalg.norm(err))
-            yaw_ok = yaw is None or abs(wrap_angle(yaw - self.ee_yaw)) < YAW_TOL
+            yaw_ok = yaw is None or abs(wrap_angle(yaw - self.ee_yaw)) < yaw_tol
             if float(np.linalg.norm(goal - self.ee)) < tol and yaw_ok:
                 return True
             history.append(self.ee)
