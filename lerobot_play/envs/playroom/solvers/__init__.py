@@ -31,6 +31,8 @@ from lerobot_play.envs.playroom.solvers.pushing import (
     SweepRightSolver,
     SweepSolver,
 )
+from lerobot_play.envs.playroom.solvers.rotating import RotateLeftSolver, RotateRightSolver
+from lerobot_play.envs.playroom.solvers.shelf import PullOutOfShelfSolver, PutIntoShelfSolver
 
 _ALL: tuple[type[ScriptedSolver], ...] = (
     GraspLiftSolver,
@@ -45,6 +47,10 @@ _ALL: tuple[type[ScriptedSolver], ...] = (
     PushRedSolver,
     PushGreenSolver,
     PushBlueSolver,
+    PutIntoShelfSolver,
+    PullOutOfShelfSolver,
+    RotateLeftSolver,
+    RotateRightSolver,
     SweepLeftSolver,
     SweepRightSolver,
 )

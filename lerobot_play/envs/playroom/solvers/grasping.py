@@ -35,6 +35,8 @@ DRAWER_GRASP_ABOVE_CENTRE = 0.008
 """Same in the drawer: keeps the palm above the desk top next to the drawer (m)."""
 DRAWER_OPEN = 0.031
 """Finger opening for a grasp in the drawer (m): 6 mm clearance to the block, narrow enough to fit."""
+SHELF_OPEN = 0.032
+"""Finger opening for a grasp in the shelf cubby (m): the open fingers stay clear of its back wall."""
 DRAWER_CLEARANCE = 0.003
 """Gap kept between an open finger and the drawer's front panel or the desk edge (m)."""
 APPROACH_ABOVE = 0.07
@@ -82,17 +84,22 @@ def _in_drawer(solver: ScriptedSolver) -> bool:
     return float(solver.scene.block_pos[2]) < layout.DESK_HEIGHT - 0.02
 
 
-def grasp_point(solver: ScriptedSolver, p: GraspParams) -> tuple[np.ndarray, float, float]:
-    """Where to put the end effector to grasp the block now: (point, gripper yaw, finger opening)."""
+def grasp_point(
+    solver: ScriptedSolver, p: GraspParams, yaw: float | None = None
+) -> tuple[np.ndarray, float, float]:
+    """Where to put the end effector to grasp the block now: (point, gripper yaw, finger opening).
+
+    ``yaw`` overrides the gripper yaw (it must close across a 0.05 m face)."""
     s = solver.scene
-    yaw = closing_yaw(grasp_axis(s), s.block_pos[:2])
+    yaw = closing_yaw(grasp_axis(s), s.block_pos[:2]) if yaw is None else yaw
     if s.block_long_axis_up() > 0.7:
         point = s.block_pos + xyz(0.0, 0.0, UPRIGHT_GRASP_ABOVE_CENTRE + p.height)
         return point, yaw, OPEN
     long_axis = s.block_rotation()[:, 0]
     point = s.block_pos + long_axis * p.along
     if not _in_drawer(solver):
-        return xyz(point[0], point[1], s.block_pos[2] + FLAT_GRASP_ABOVE_CENTRE + p.height), yaw, OPEN
+        opening = SHELF_OPEN if s.block_pos[2] > layout.CABINET_TOP_Z else OPEN
+        return xyz(point[0], point[1], s.block_pos[2] + FLAT_GRASP_ABOVE_CENTRE + p.height), yaw, opening
     # in the drawer: stay between the front panel and the desk edge with both (open) fingers
     reach = DRAWER_OPEN + PAD_THICKNESS + DRAWER_CLEARANCE
     panel = layout.DRAWER_INNER_Y_CLOSED[0] - s.drawer
@@ -101,11 +108,14 @@ def grasp_point(solver: ScriptedSolver, p: GraspParams) -> tuple[np.ndarray, flo
     return xyz(x, y, s.block_pos[2] + DRAWER_GRASP_ABOVE_CENTRE + max(p.height, 0.0)), yaw, DRAWER_OPEN
 
 
-def grasp_block(solver: ScriptedSolver, p: GraspParams, lift_z: float | None = None) -> Motion:
-    """Grasp the block wherever it lies (desk, drawer, shelf) and lift it; returns whether it is held."""
+def grasp_block(
+    solver: ScriptedSolver, p: GraspParams, lift_z: float | None = None, yaw: float | None = None
+) -> Motion:
+    """Grasp the block wherever it lies (desk, drawer, shelf) and lift it to ``lift_z`` (default: at least
+    0.1 m up); returns whether it is held. ``yaw`` overrides the gripper yaw of the first attempt."""
     m = solver.mover
-    for _ in range(MAX_GRASP_TRIES):
-        point, yaw, opening = grasp_point(solver, p)
+    for attempt in range(MAX_GRASP_TRIES):
+        point, yaw, opening = grasp_point(solver, p, yaw if attempt == 0 else None)
         clear = max(point[2] + APPROACH_ABOVE, 0.14)
         yield from travel(
             solver, point + xyz(0, 0, APPROACH_ABOVE), p.speed, clear_z=clear, yaw=yaw, fingers=opening
@@ -113,7 +123,7 @@ def grasp_block(solver: ScriptedSolver, p: GraspParams, lift_z: float | None = N
         yield from m.move_to(point, 0.5 * p.speed, yaw=yaw, fingers=opening, tol=0.005, max_steps=60)
         yield from m.fingers(CLOSED, rate=p.close_rate, settle_steps=4)
         if holding(solver.scene):
-            target = max(lift_z if lift_z is not None else p.lift_z, point[2] + 0.1)
+            target = lift_z if lift_z is not None else max(p.lift_z, point[2] + 0.1)
             yield from m.move_to(xyz(*m.ee[:2], target), 0.7 * p.speed, tol=0.015)
             if holding(solver.scene):
                 return True

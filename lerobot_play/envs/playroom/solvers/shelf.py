@@ -1,0 +1,81 @@
+"""Shelf solvers: put the block into the shelf cubby on the cabinet, and take it out onto the desk."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterator
+
+import numpy as np
+
+from lerobot_play.envs.playroom import layout
+from lerobot_play.envs.playroom.solvers.base import ScriptedSolver
+from lerobot_play.envs.playroom.solvers.common import retreat_up, travel, xyz
+from lerobot_play.envs.playroom.solvers.grasping import (
+    FLAT_GRASP_ABOVE_CENTRE,
+    SHELF_OPEN,
+    GraspParams,
+    grasp_block,
+)
+from lerobot_play.envs.playroom.solvers.motion import Action
+
+SHELF_TRAVEL_Z = 0.32
+"""End-effector height for moves into or out of the cubby: the held block clears its 0.23 m walls (m)."""
+SHELF_CENTRE = (float(np.mean(layout.SHELF_INNER_X)), float(np.mean(layout.SHELF_INNER_Y)))
+"""Middle of the cubby floor (m)."""
+RELEASE_ABOVE_FLOOR = 0.008
+"""Height of the held block's underside above the floor it is put on when the fingers open (m)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class ShelfParams(GraspParams):
+    """Parameters of a shelf move.
+
+    Attributes:
+        place_x: where the block goes, x (m); None = the cubby centre (put) or the play area (pull).
+        place_y: where the block goes, y (m); None = as for ``place_x``.
+    """
+
+    lift_z: float = SHELF_TRAVEL_Z
+    place_x: float | None = None
+    place_y: float | None = None
+
+
+class PutIntoShelfSolver(ScriptedSolver):
+    """Grasp the block, carry it over the cubby, lower it in and let go."""
+
+    task = "put_into_shelf"
+    Params = ShelfParams
+
+    @classmethod
+    def sample_place(cls, rng: np.random.Generator) -> dict:
+        """Random place point inside the cubby (for ``make_solver(..., **params)``)."""
+        return {"place_x": float(rng.uniform(0.62, 0.67)), "place_y": float(rng.uniform(0.10, 0.20))}
+
+    def script(self) -> Iterator[Action]:
+        p: ShelfParams = self.params
+        if not (yield from grasp_block(self, p, lift_z=max(p.lift_z, SHELF_TRAVEL_Z))):
+            return
+        x = p.place_x if p.place_x is not None else SHELF_CENTRE[0]
+        y = p.place_y if p.place_y is not None else SHELF_CENTRE[1]
+        z = layout.CABINET_TOP_Z + layout.BLOCK_HALF_SIZE[2] + FLAT_GRASP_ABOVE_CENTRE + RELEASE_ABOVE_FLOOR
+        yield from travel(self, xyz(x, y, z), p.speed, clear_z=SHELF_TRAVEL_Z, tol=0.008)
+        yield from self.mover.fingers(SHELF_OPEN, settle_steps=4)
+        yield from retreat_up(self, SHELF_TRAVEL_Z, p.speed)
+
+
+class PullOutOfShelfSolver(ScriptedSolver):
+    """Grasp the block in the cubby, lift it out and put it down on the desk."""
+
+    task = "pull_out_of_shelf"
+    Params = ShelfParams
+
+    def script(self) -> Iterator[Action]:
+        p: ShelfParams = self.params
+        if not (yield from grasp_block(self, p, lift_z=max(p.lift_z, SHELF_TRAVEL_Z))):
+            return
+        x = p.place_x if p.place_x is not None else float(np.mean(layout.BLOCK_PLAY_X))
+        y = p.place_y if p.place_y is not None else 0.10
+        z = layout.BLOCK_FLAT_Z + FLAT_GRASP_ABOVE_CENTRE + RELEASE_ABOVE_FLOOR
+        yield from travel(self, xyz(x, y, z), p.speed, clear_z=SHELF_TRAVEL_Z, tol=0.01)
+        yield from self.mover.fingers(SHELF_OPEN, settle_steps=3)
+        yield from retreat_up(self, 0.15, p.speed)
