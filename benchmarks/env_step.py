@@ -10,7 +10,7 @@ which makes the numbers robust to other load on a shared 2-core machine.
 
 The last line is ``env_overhead_ratio=<env step time / raw physics time>`` (target <= 1.3).
 
-Usage: ``.venv/bin/python benchmarks/env_step.py [--steps=1000] [--reps=5] [--seed=0]``
+Usage: ``.venv/bin/python benchmarks/env_step.py [--steps=1000] [--reps=5] [--seed=0] [--task=NAME]``
 """
 
 from __future__ import annotations
@@ -67,8 +67,11 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=1000, help="control steps of the benchmark episode")
     parser.add_argument("--reps", type=int, default=5, help="interleaved repetitions (per-step minimum kept)")
     parser.add_argument("--seed", type=int, default=0, help="reset seed and action seed")
+    parser.add_argument(
+        "--task", default=None, help="a task name to include the predicate (default: free play)"
+    )
     args = parser.parse_args()
-    env = PlayroomEnv(task=None, max_episode_steps=args.steps + 1)
+    env = PlayroomEnv(task=args.task, max_episode_steps=args.steps + 1, terminate_on_success=False)
     rng = np.random.default_rng(args.seed)
     actions = rng.uniform(env.action_space.low, env.action_space.high, size=(args.steps, 8)).astype(
         np.float32
@@ -86,7 +89,8 @@ def main() -> None:
     print(
         f"model: nq={m.nq} nv={m.nv} ngeom={m.ngeom}, timestep {m.opt.timestep:.6f} s x {env.physics.n_substeps}"
     )
-    print(f"config: free play, uniform random actions, {args.steps} steps x {args.reps} reps, per-step min")
+    mode = f"task {args.task}" if args.task else "free play"
+    print(f"config: {mode}, uniform random actions, {args.steps} steps x {args.reps} reps, per-step min")
     print(f"env  PlayroomEnv.step : {t_env * 1e6:8.1f} us/step  {1.0 / t_env:8.0f} steps/s")
     print(f"raw  mj_step(nstep=16): {t_raw * 1e6:8.1f} us/step  {1.0 / t_raw:8.0f} steps/s")
     print(f"env overhead: {(t_env - t_raw) * 1e6:.1f} us/step")

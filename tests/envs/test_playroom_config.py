@@ -46,6 +46,13 @@ def test_stock_make_env_builds_the_18_task_suite():
         v.close()
 
 
+def test_config_choices_mirror_the_env():
+    from lerobot_play.envs.playroom import env as env_module
+
+    assert cfg_module.OBS_TYPES == env_module.OBS_TYPES
+    assert cfg_module.RESET_MODES == env_module.RESET_MODES
+
+
 def test_task_selection_keeps_tasks_order_and_rejects_unknown_names():
     assert parse_tasks("sweep_right,grasp_lift") == ["grasp_lift", "sweep_right"]
     assert parse_tasks("all") == list(TASK_NAMES)

@@ -155,6 +155,22 @@ def test_instance_restores_the_exact_start_and_exposes_the_goal():
         np.testing.assert_array_equal(got["environment_state"], expected["environment_state"])
 
 
+def test_free_play_env_can_replay_an_instance_then_return_to_free_play():
+    maker = PlayroomEnv(task="knock")
+    maker.reset(seed=1)
+    inst = maker.make_instance()
+    env = PlayroomEnv()
+    env.reset(options={"instance": inst})
+    # the block stands upright in a knock instance; toppling it by setting the state counts as success
+    env.physics.set_block_pose(
+        inst.goal[8:11] * [1, 1, 0] + [0, 0, layout.BLOCK_FLAT_Z + 0.001], [1, 0, 0, 0]
+    )
+    env.physics.forward()
+    assert env.step(np.zeros(8))[4]["is_success"]
+    env.reset(seed=0)
+    assert not env.step(np.zeros(8))[4]["is_success"]  # free play again: no task, no success
+
+
 def test_neutral_reset_mode_moves_only_the_arm():
     env = PlayroomEnv(task="open_drawer")
     env.reset(seed=2)

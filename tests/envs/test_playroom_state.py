@@ -50,3 +50,4 @@ def test_block_axis_helpers():
     assert flat.block_long_axis_up() == pytest.approx(0.0, abs=1e-9)
     assert upright.block_long_axis_up() == pytest.approx(1.0)
     np.testing.assert_allclose(flat.block_yaw_axis(), [0.0, 1.0], atol=1e-9)
+    assert upright.block_yaw_axis() == (0.0, 0.0)

@@ -110,16 +110,13 @@ class PlayroomEnv(gym.Env):
         for name, size in (("image_size", image_size), ("render_size", render_size)):
             if len(size) != 2 or not all(isinstance(v, int) and 1 <= v <= 480 for v in size) or size[1] > 640:
                 raise ValueError(f"{name}: expected (height<=480, width<=640) positive ints, got {size!r}")
-        self._instances = tuple(instances or ())
-        for inst in self._instances:
-            self._check_instance(inst)
         self.task = task
         self.task_description = self._task.description if self._task else FREE_PLAY_DESCRIPTION
         self.obs_type = obs_type
         self.render_mode = render_mode
         self._max_episode_steps = max_episode_steps
         self.reset_mode = reset_mode
-        self.include_goal = bool(self._instances) if include_goal is None else include_goal
+        self.include_goal = bool(instances) if include_goal is None else include_goal
         self.cameras = tuple(cameras)
         self.image_size = tuple(image_size)
         self.render_size = tuple(render_size)
@@ -128,6 +125,9 @@ class PlayroomEnv(gym.Env):
 
         self.physics = PlayroomPhysics()
         self.controller = DeltaEEController(self.physics)
+        self._instances = tuple(instances or ())
+        for inst in self._instances:
+            self._check_instance(inst)
         self.action_space = spaces.Box(F.ACTION_LOW, F.ACTION_HIGH, dtype=np.float32)
         self.observation_space = self._make_observation_space()
         self._vec = np.zeros(F.FULL_STATE_DIM)
@@ -185,6 +185,7 @@ class PlayroomEnv(gym.Env):
                     "options['instance']: include_goal=True needs a TaskInstance (its goal); "
                     "pass one or construct the env with instances=..."
                 )
+            self._episode_task = self._task
             self._sample_start()
             self.goal = None
         if arm == "neutral":
@@ -222,7 +223,7 @@ class PlayroomEnv(gym.Env):
         task = self._episode_task
         success = False
         if task is not None and not reason:
-            success = task.predicate(self._start, SceneState.from_vector(self._vec))
+            success = task.predicate(self._start, SceneState._from_trusted(self._vec))
         if reason:
             if self.raise_on_unstable:
                 raise PhysicsUnstableError(reason)
@@ -260,8 +261,8 @@ class PlayroomEnv(gym.Env):
             raise ValueError(
                 f"instance.task: expected {self._task.name!r} (the env's task), got {inst.task!r}"
             )
-        size = PlayroomPhysics.state_size(self.physics.model) if hasattr(self, "physics") else None
-        if size is not None and inst.physics_state.shape != (size,):
+        size = PlayroomPhysics.state_size(self.physics.model)
+        if inst.physics_state.shape != (size,):
             raise ValueError(
                 f"instance.physics_state: expected shape ({size},), got {inst.physics_state.shape}"
             )

@@ -64,6 +64,11 @@ class SceneState:
             raise ValueError(f"vector: expected shape ({FULL_STATE_DIM},), got {v.shape}")
         if not np.isfinite(v).all():
             raise ValueError(f"vector: expected finite values, got {v.tolist()}")
+        return cls._from_trusted(v, lights)
+
+    @classmethod
+    def _from_trusted(cls, v: np.ndarray, lights: tuple[bool, bool, bool] | None = None) -> SceneState:
+        """Views into a float64 (19,) vector already known to be valid (the env's per-step fast path)."""
         return cls(
             ee_pos=v[_EE_POS],
             ee_euler=v[_EE_EULER],
@@ -108,13 +113,18 @@ class SceneState:
 
     def block_long_axis_up(self) -> float:
         """|cos| of the angle between the block's long axis and world z (1 = upright, 0 = flat)."""
-        return abs(float(self.block_rotation()[2, 0]))
+        # the long axis is the block's local x: its z component is R[2, 0] = -sin(pitch)
+        return abs(math.sin(float(self.block_euler[1])))
 
-    def block_yaw_axis(self) -> np.ndarray:
-        """The block's long axis projected on the desk plane, as a unit 2-vector (or zeros if upright)."""
-        axis = self.block_rotation()[:2, 0]
-        norm = float(np.hypot(axis[0], axis[1]))
-        return axis / norm if norm > 1e-9 else np.zeros(2)
+    def block_yaw_axis(self) -> tuple[float, float]:
+        """The block's long axis projected on the desk plane, as a unit 2-vector (zeros if upright)."""
+        # R[0:2, 0] = cos(pitch) * (cos(yaw), sin(yaw))
+        cp = math.cos(float(self.block_euler[1]))
+        if abs(cp) < 1e-9:
+            return 0.0, 0.0
+        yaw = float(self.block_euler[2])
+        sign = 1.0 if cp > 0 else -1.0
+        return sign * math.cos(yaw), sign * math.sin(yaw)
 
 
 def euler_xyz_to_matrix(euler: np.ndarray) -> np.ndarray:

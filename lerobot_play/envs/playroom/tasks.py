@@ -66,7 +66,7 @@ def _rest_z(s: SceneState) -> float:
 
 
 def _on_desk(s: SceneState) -> bool:
-    x, y, z = s.block_pos
+    x, y, z = s.block_pos.tolist()
     in_xy = layout.DESK_X[0] <= x <= layout.DESK_X[1] and layout.DESK_Y[0] <= y <= layout.DESK_Y[1]
     return bool(in_xy and layout.BLOCK_FLAT_Z - 0.01 <= z <= _rest_z(s) + ON_DESK_MAX_RISE)
 
@@ -80,8 +80,8 @@ def _upright(s: SceneState) -> bool:
 
 
 def _held(s: SceneState) -> bool:
-    near = float(np.linalg.norm(s.ee_pos - s.block_pos)) < HOLD_DISTANCE
-    finger_sum = float(s.fingers[0] + s.fingers[1])
+    near = math.dist(s.ee_pos.tolist(), s.block_pos.tolist()) < HOLD_DISTANCE
+    finger_sum = float(s.fingers[0]) + float(s.fingers[1])
     return near and HOLD_FINGER_SUM[0] <= finger_sum <= HOLD_FINGER_SUM[1]
 
 
@@ -90,14 +90,14 @@ def _lifted(start: SceneState, now: SceneState) -> bool:
 
 
 def _in_drawer(s: SceneState) -> bool:
-    x, y, z = s.block_pos
+    x, y, z = s.block_pos.tolist()
     x0, x1 = layout.DRAWER_INNER_X
     y_back = layout.DRAWER_INNER_Y_CLOSED[1] - s.drawer
     return bool(x0 <= x <= x1 and y <= y_back and layout.DRAWER_FLOOR_Z - 0.01 <= z <= IN_DRAWER_MAX_Z)
 
 
 def _in_shelf(s: SceneState, margin: float = 0.0) -> bool:
-    x, y, z = s.block_pos
+    x, y, z = s.block_pos.tolist()
     (x0, x1), (y0, y1) = layout.SHELF_INNER_X, layout.SHELF_INNER_Y
     z0 = layout.CABINET_TOP_Z
     return bool(
@@ -174,7 +174,8 @@ def _swept_sideways(sign: float) -> Predicate:
     def predicate(start: SceneState, now: SceneState) -> bool:
         if not (_on_desk(start) and _on_desk(now)) or _held(now):
             return False
-        dx, dy = (now.block_pos[:2] - start.block_pos[:2]).tolist()
+        dx = float(now.block_pos[0]) - float(start.block_pos[0])
+        dy = float(now.block_pos[1]) - float(start.block_pos[1])
         return sign * dy > SWEEP_DISTANCE and abs(dx) < abs(dy)
 
     return predicate
