@@ -171,6 +171,20 @@ def test_free_play_env_can_replay_an_instance_then_return_to_free_play():
     assert not env.step(np.zeros(8))[4]["is_success"]  # free play again: no task, no success
 
 
+def test_seeded_resets_walk_through_the_instances():
+    maker = PlayroomEnv(task="open_drawer")
+    insts = []
+    for seed in range(3):
+        maker.reset(seed=seed)
+        insts.append(maker.make_instance(meta={"i": seed}))
+    env = PlayroomEnv(task="open_drawer", instances=insts)
+    picked = []
+    for seed in range(10, 16):
+        env.reset(seed=seed)
+        picked.append(env.instance.meta["i"])
+    assert picked == [1, 2, 0, 1, 2, 0]
+
+
 def test_neutral_reset_mode_moves_only_the_arm():
     env = PlayroomEnv(task="open_drawer")
     env.reset(seed=2)

@@ -69,8 +69,8 @@ class PlayroomEnv(gym.Env):
         obs_type: one of :data:`OBS_TYPES`.
         render_mode: only ``"rgb_array"``.
         max_episode_steps: episode length (control steps at 30 Hz) before truncation.
-        instances: task instances to draw the start state from at each reset (instead of the task's
-            start distribution); enables the ``goal`` observation.
+        instances: task instances to start from at each reset instead of the task's start distribution
+            (``reset(seed=s)`` takes instance ``s mod N``, an unseeded reset draws one); enables ``goal``.
         reset_mode: :data:`RESET_MODES`; can be overridden per reset with ``options={"arm": ...}``.
         include_goal: add the 19-D ``goal`` observation (default: True iff ``instances`` are given).
         cameras: cameras rendered into ``pixels`` (``physics.CAMERAS``).
@@ -134,6 +134,7 @@ class PlayroomEnv(gym.Env):
         self._start: SceneState | None = None
         self._episode_task: Task | None = self._task
         self.goal: np.ndarray | None = None
+        self.instance: TaskInstance | None = None
         self._elapsed = 0
         self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
 
@@ -173,7 +174,12 @@ class PlayroomEnv(gym.Env):
         _check_choice("options['arm']", arm, RESET_MODES)
         instance = options.get("instance")
         if instance is None and self._instances:
-            instance = self._instances[int(self.np_random.integers(len(self._instances)))]
+            # a seeded reset picks instance `seed mod N` (consecutive eval seeds cover the suite exactly once
+            # per N episodes); an unseeded one draws with np_random
+            n = len(self._instances)
+            index = seed % n if seed is not None else int(self.np_random.integers(n))
+            instance = self._instances[index]
+        self.instance = instance
         if instance is not None:
             self._check_instance(instance)
             self.physics.set_state(instance.physics_state)
