@@ -48,6 +48,7 @@ def test_bin_probabilities_match_brute_force(seed):
     got = dist.bin_log_probs().exp().double().numpy()
     want = _numpy_bin_probs(logits.numpy(), means.numpy(), log_scales.numpy())
     np.testing.assert_allclose(got, want, atol=2e-6, rtol=1e-4)
+    np.testing.assert_allclose(dist.bin_probs().double().numpy(), want, atol=2e-6)  # the fast path
     # log_prob of actual actions (continuous values snap to their bin) agrees as well
     x = torch.rand(50, 3, generator=torch.Generator().manual_seed(seed)) * 2.2 - 1.1
     lp = DiscretizedLogisticMixture(

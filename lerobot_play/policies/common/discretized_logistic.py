@@ -125,14 +125,28 @@ class DiscretizedLogisticMixture:
         weights = torch.log_softmax(self.logits, dim=-1).unsqueeze(-2)  # (..., A, 1, K)
         return torch.logsumexp(comp + weights, dim=-1)  # (..., A, N)
 
+    def bin_probs(self) -> Tensor:
+        """Probability of every bin, (..., A, num_bins), from CDF differences at the bin edges.
+
+        Cheaper than :meth:`bin_log_probs` (one sigmoid per edge) and exact up to float rounding, but in
+        probability space: use it for the mode and the mean, not for log-likelihoods of rare bins.
+        """
+        inner = index_to_value(torch.arange(self.num_bins - 1, device=self.means.device), self.num_bins)
+        edges = inner + self.half_bin  # (N - 1,) upper edges of bins 0 .. N-2
+        z = (edges - self.means.unsqueeze(-1)) * torch.exp(-self.log_scales).unsqueeze(-1)  # (..., A, K, N-1)
+        cdf = F.pad(torch.sigmoid(z), (1, 0), value=0.0)  # (..., A, K, N): CDF at each bin's lower edge
+        upper = F.pad(cdf[..., 1:], (0, 1), value=1.0)  # CDF at each bin's upper edge (+inf for the last)
+        weights = torch.softmax(self.logits, dim=-1).unsqueeze(-2)  # (..., A, 1, K)
+        return (weights @ (upper - cdf)).squeeze(-2)  # (..., A, N): mixture over the components
+
     def mode(self) -> Tensor:
         """Centre of the most probable bin of each dimension: (..., A)."""
-        index = self.bin_log_probs().argmax(dim=-1)  # (..., A)
+        index = self.bin_probs().argmax(dim=-1)  # (..., A)
         return index_to_value(index, self.num_bins, self.means.dtype)
 
     def mean(self) -> Tensor:
-        """Exact mean of the discretized mixture (probability-weighted bin centres): (..., A)."""
-        probs = self.bin_log_probs().exp()  # (..., A, N)
+        """Mean of the discretized mixture (probability-weighted bin centres): (..., A)."""
+        probs = self.bin_probs()  # (..., A, N)
         return probs @ bin_centers(self.num_bins, self.means.device).to(probs.dtype)
 
     def sample(self, temperature: float = 1.0, generator: torch.Generator | None = None) -> Tensor:
