@@ -73,8 +73,9 @@ def test_features_map_to_lerobot_keys():
     assert features[F.OBS_ENV_STATE].shape == (F.ENV_DIM,)
     assert features[F.OBS_IMAGES_PREFIX + "side"].shape == (3, 128, 128)
     assert features[F.ACTION].shape == (F.ACTION_DIM,)
-    goal = env_to_policy_features(PlayroomEnvConfig(suite="none", include_goal=True))
-    assert goal[F.OBS_GOAL].shape == (F.FULL_STATE_DIM,)
+    assert F.OBS_GOAL not in features
+    with pytest.raises(ValueError, match="env.include_goal"):
+        PlayroomEnvConfig(suite="none", include_goal=True)
 
 
 def test_instances_come_from_the_suite_module_when_it_exists(monkeypatch):
@@ -87,10 +88,26 @@ def test_instances_come_from_the_suite_module_when_it_exists(monkeypatch):
     monkeypatch.setitem(sys.modules, cfg_module.SUITE_MODULE, suite)
     config = PlayroomEnvConfig(task="push_red")
     assert config.include_goal and F.ENV_KEY_GOAL in config.features
+    assert env_to_policy_features(config)[F.OBS_GOAL].shape == (F.FULL_STATE_DIM,)
     vec = config.create_envs(n_envs=1)["playroom"][TASK_NAMES.index("push_red")]
     obs, _ = vec.reset(seed=0)
     np.testing.assert_allclose(obs["goal"][0], 0.01)
     np.testing.assert_allclose(obs["environment_state"][0], maker.start_state.to_vector()[8:], atol=1e-6)
+
+
+def test_auto_suite_without_data_falls_back_and_require_fails(monkeypatch):
+    suite = types.ModuleType(cfg_module.SUITE_MODULE)
+    suite.__spec__ = importlib.machinery.ModuleSpec(cfg_module.SUITE_MODULE, None)
+
+    def missing():
+        raise FileNotFoundError("no suite 'v1'")
+
+    suite.load_suite = missing
+    monkeypatch.setitem(sys.modules, cfg_module.SUITE_MODULE, suite)
+    config = PlayroomEnvConfig(task="push_red")
+    assert not config.include_goal and F.ENV_KEY_GOAL not in config.features
+    with pytest.raises(ValueError, match="env.suite"):
+        PlayroomEnvConfig(task="push_red", suite="require")
 
 
 def test_lerobot_eval_cli_knows_the_env():

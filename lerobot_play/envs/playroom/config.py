@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import partial
@@ -20,6 +21,8 @@ from lerobot.configs import FeatureType, PolicyFeature
 from lerobot.envs.configs import EnvConfig
 
 from lerobot_play.datasets import features as F
+
+logger = logging.getLogger(__name__)
 
 ENV_TYPE = "playroom"
 GYM_ID = "lerobot_play/Playroom-v0"
@@ -79,10 +82,11 @@ class PlayroomEnvConfig(EnvConfig):
         obs_type: ``state`` | ``pixels_agent_pos`` | ``pixels_state``.
         render_mode: ``rgb_array`` (videos of lerobot-eval).
         reset_mode: ``start`` (arm as saved) or ``neutral`` (arm at home, MCIL protocol).
-        suite: ``auto`` = use ``suite.load_suite()`` instances if the module exists, ``require`` = fail
-            without it, ``none`` = sample the tasks' start distributions.
+        suite: ``auto`` = use ``suite.load_suite()`` instances if the module exists and its data loads
+            (else sample start distributions, with a warning), ``require`` = fail without them, ``none`` =
+            sample the tasks' start distributions.
         include_goal: emit the 19-D ``goal`` observation (-> ``observation.goal``); needs instances.
-            None = iff a suite is used.
+            None = iff suite instances were loaded.
         cameras: camera names for the pixels obs types.
         observation_height: image height for pixels obs.
         observation_width: image width for pixels obs.
@@ -115,10 +119,14 @@ class PlayroomEnvConfig(EnvConfig):
             raise ValueError(f"env.fps: the Playroom runs at {F.FPS} Hz, got {self.fps}")
         if self.episode_length < 1:
             raise ValueError(f"env.episode_length: expected a positive int, got {self.episode_length}")
-        if self.suite == "require" and not self.suite_available():
-            raise ValueError(f"env.suite: 'require' but {SUITE_MODULE} is not installed")
+        self._suite_instances = self._load_suite()
         if self.include_goal is None:
-            self.include_goal = self.suite != "none" and self.suite_available()
+            self.include_goal = self._suite_instances is not None
+        if self.include_goal and self._suite_instances is None:
+            raise ValueError(
+                "env.include_goal: the goal observation needs suite instances, but none were loaded "
+                f"(env.suite={self.suite!r}); set include_goal=false or provide {SUITE_MODULE}"
+            )
         self.features = {F.ACTION: PolicyFeature(type=FeatureType.ACTION, shape=(F.ACTION_DIM,))}
         self.features_map = {F.ACTION: F.ACTION}
         self.features[F.ENV_KEY_STATE] = PolicyFeature(type=FeatureType.STATE, shape=(F.STATE_DIM,))
@@ -169,10 +177,25 @@ class PlayroomEnvConfig(EnvConfig):
             "image_size": (self.observation_height, self.observation_width),
         }
 
-    def _instances(self) -> dict[str, list] | None:
-        if self.suite == "none" or not self.suite_available():
+    def _load_suite(self) -> dict[str, list] | None:
+        """Instances by task from ``suite.load_suite()``, or None (suite="none", or "auto" without a suite).
+
+        Raises:
+            ValueError: ``suite="require"`` and no suite could be loaded.
+        """
+        if self.suite == "none":
             return None
-        loaded = importlib.import_module(SUITE_MODULE).load_suite()
+        if not self.suite_available():
+            if self.suite == "require":
+                raise ValueError(f"env.suite: 'require' but {SUITE_MODULE} is not installed")
+            return None
+        try:
+            loaded = importlib.import_module(SUITE_MODULE).load_suite()
+        except FileNotFoundError as e:  # the module exists but its data files were not generated yet
+            if self.suite == "require":
+                raise ValueError(f"env.suite: 'require' but the suite data is missing: {e}") from e
+            logger.warning("env.suite=auto: no suite data (%s); sampling the tasks' start distributions", e)
+            return None
         if isinstance(loaded, Mapping):
             return {name: list(insts) for name, insts in loaded.items()}
         by_task: dict[str, list] = {}
@@ -189,7 +212,7 @@ class PlayroomEnvConfig(EnvConfig):
 
         if n_envs < 1:
             raise ValueError(f"n_envs: expected >= 1, got {n_envs}")
-        instances = self._instances()
+        instances = self._suite_instances
         env_cls = gym.vector.AsyncVectorEnv if (use_async_envs and n_envs > 1) else gym.vector.SyncVectorEnv
         extra = {"context": "forkserver"} if env_cls is gym.vector.AsyncVectorEnv else {}
         out: dict[int, gym.vector.VectorEnv] = {}
