@@ -43,6 +43,13 @@ def test_gymnasium_check_env_pixels():
     env.close()
 
 
+def test_pixels_agent_pos_has_no_environment_state():
+    env = PlayroomEnv(obs_type="pixels_agent_pos", image_size=(16, 16))
+    obs, _ = env.reset(seed=0)
+    assert set(obs) == {"agent_pos", "pixels"} and env.observation_space.contains(obs)
+    env.close()
+
+
 def test_same_seed_same_actions_is_bit_identical(play_env):
     a = _rollout(play_env, seed=3)
     b = _rollout(PlayroomEnv(), seed=3)

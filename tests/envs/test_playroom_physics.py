@@ -99,3 +99,34 @@ def test_drawer_opens_when_pulled_by_the_handle():
     infos = drive_to(env, [hook[0], hook[1] - 0.15, hook[2]], steps=40)
     assert any(i["is_success"] for i in infos)
     assert env.physics.drawer_position() > 0.1
+
+
+def test_hindsight_labels_from_float32_observations_match_live_success():
+    """The design rule: success is computable from the stored 19-D observation alone."""
+    from lerobot_play.envs.playroom.state import SceneState
+    from lerobot_play.envs.playroom.tasks import achieved_tasks, get_task
+
+    env = PlayroomEnv(task="open_drawer", terminate_on_success=False)
+    obs0, _ = env.reset(seed=3)
+    start = SceneState.from_observation(obs0["agent_pos"], obs0["environment_state"])
+    hook = [
+        layout.DRAWER_HANDLE_X,
+        layout.DRAWER_HOOK_Y_CLOSED - env.start_state.drawer,
+        layout.DRAWER_HANDLE_Z,
+    ]
+    live, relabelled = [], []
+    for target, steps in (
+        ([hook[0], hook[1], 0.12], 40),
+        (hook, 40),
+        ([hook[0], hook[1] - 0.15, hook[2]], 40),
+    ):
+        for _ in range(steps):
+            action = np.zeros(8)
+            action[:3] = np.clip(np.asarray(target) - env.controller.target_pos, -0.02, 0.02)
+            action[6:] = -0.005  # closed fingers fit between the handle bar and the panel
+            obs, _, _, _, info = env.step(action)
+            now = SceneState.from_observation(obs["agent_pos"], obs["environment_state"])
+            live.append(info["is_success"])
+            relabelled.append(get_task("open_drawer").predicate(start, now))
+            assert ("open_drawer" in achieved_tasks(start, now)) == relabelled[-1]
+    assert any(live) and live == relabelled
