@@ -114,6 +114,10 @@ def grasp_block(
     """Grasp the block wherever it lies (desk, drawer, shelf) and lift it to ``lift_z`` (default: at least
     0.1 m up); returns whether it is held. ``yaw`` overrides the gripper yaw of the first attempt."""
     m = solver.mover
+    if holding(solver.scene) and np.all(m.finger_target < solver.scene.fingers):  # already in the hand
+        target = lift_z if lift_z is not None else max(p.lift_z, float(m.ee[2]))
+        yield from m.move_to(xyz(*m.ee[:2], target), 0.7 * p.speed, tol=0.015)
+        return holding(solver.scene)
     for attempt in range(MAX_GRASP_TRIES):
         point, yaw, opening = grasp_point(solver, p, yaw if attempt == 0 else None)
         clear = max(point[2] + APPROACH_ABOVE, 0.14)

@@ -1,0 +1,228 @@
+"""The held-out evaluation suite: fixed, versioned task instances (start state + goal) for every task.
+
+Each instance is a start state drawn from the task's start distribution (``env.reset(seed=s)``, the full
+MuJoCo integration state) and a 19-D goal produced by physically running the task's scripted solver
+(:mod:`.solvers`, parameters randomised from ``np.random.default_rng(s)``) from that start: **the goal is
+the observed state at the first step at which the task predicate holds**. Starts whose solver run failed
+within the episode length are skipped (and listed in the manifest). Task ``i`` (in ``tasks.TASKS`` order)
+uses the seeds ``seed + i * SEED_STRIDE + k``, k = 0, 1, ...; the tests use seeds 0-99, disjoint from the
+shipped suite's ``SUITE_SEED`` = 100000.
+
+Files (``suite/suite_<version>.npz`` + ``suite/suite_<version>.json``): per task the arrays
+``<task>/physics_state`` (N, S) float64, ``<task>/goal`` (N, 19) float64, ``<task>/seed`` (N,) int64 and
+``<task>/steps`` (N,) int32 (steps to success); the JSON manifest records the suite, generator and
+predicate versions, the seeds and the skipped seeds. :func:`load_suite` validates and caches them.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from lerobot_play.envs.playroom.instances import TaskInstance
+from lerobot_play.envs.playroom.tasks import PREDICATE_VERSION, TASK_NAMES
+
+SUITE_DIR = Path(__file__).parent / "suite"
+"""Where the packaged suite files live."""
+DEFAULT_VERSION = "v1"
+"""Suite version :func:`load_suite` reads by default."""
+GENERATOR_VERSION = "playroom-suite-generator-v1"
+"""Version of :func:`generate_suite` (bump when the procedure or the solvers change the instances)."""
+SUITE_SEED = 100_000
+"""Base seed of the shipped suite (tests use seeds below it)."""
+SEED_STRIDE = 1_000
+"""Seeds reserved per task: task ``i`` draws from ``[seed + i * SEED_STRIDE, seed + (i + 1) * SEED_STRIDE)``."""
+EPISODE_LENGTH = 240
+"""Control steps the solver gets to reach the goal (8 s at 30 Hz, the eval episode length)."""
+GOAL_DEFINITION = "19-D observed state at the first step where the task predicate holds"
+
+
+def suite_paths(version: str = DEFAULT_VERSION, directory: Path | str = SUITE_DIR) -> tuple[Path, Path]:
+    """The (``.npz``, ``.json``) files of a suite version."""
+    directory = Path(directory)
+    return directory / f"suite_{version}.npz", directory / f"suite_{version}.json"
+
+
+# ---------------------------------------------------------------------------------------------- generation
+def solve_instance(env, task: str, seed: int, episode_length: int = EPISODE_LENGTH) -> TaskInstance | None:
+    """Sample a start of ``task`` with ``seed``, run its solver, and return the instance (None on failure).
+
+    ``env`` is a :class:`PlayroomEnv` for ``task`` (without instances).
+    """
+    from lerobot_play.envs.playroom.solvers import make_solver
+
+    obs, _ = env.reset(seed=seed)
+    start = env.make_instance(meta={})
+    solver = make_solver(task, rng=np.random.default_rng(seed))
+    solver.reset(obs)
+    for step in range(1, episode_length + 1):
+        obs, _, terminated, _, info = env.step(solver.act(obs))
+        if info["is_success"]:
+            goal = np.concatenate([obs["agent_pos"], obs["environment_state"]]).astype(np.float64)
+            meta = {
+                "seed": int(seed),
+                "steps": step,
+                "solver": type(solver).__name__,
+                "generator": GENERATOR_VERSION,
+            }
+            return TaskInstance(
+                task=task,
+                physics_state=start.physics_state,
+                goal=goal,
+                predicate_version=PREDICATE_VERSION,
+                meta=meta,
+            )
+        if terminated:
+            return None
+    return None
+
+
+def generate_suite(
+    n_per_task: int,
+    seed: int = SUITE_SEED,
+    tasks: list[str] | tuple[str, ...] = TASK_NAMES,
+    max_attempts: int | None = None,
+    episode_length: int = EPISODE_LENGTH,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[dict[str, list[TaskInstance]], dict[str, list[int]]]:
+    """Generate ``n_per_task`` instances for each task: (instances by task, skipped seeds by task).
+
+    Raises:
+        ValueError: for a bad count, an unknown task, or a task that could not reach ``n_per_task``
+            successes within ``max_attempts`` starts (default ``2 * n_per_task + 10``).
+    """
+    from lerobot_play.envs.playroom.env import PlayroomEnv
+
+    if n_per_task < 1:
+        raise ValueError(f"n_per_task: expected >= 1, got {n_per_task}")
+    unknown = [t for t in tasks if t not in TASK_NAMES]
+    if unknown:
+        raise ValueError(f"tasks: unknown {unknown}; expected names from {list(TASK_NAMES)}")
+    max_attempts = max_attempts or 2 * n_per_task + 10
+    if max_attempts > SEED_STRIDE:
+        raise ValueError(f"max_attempts: expected <= {SEED_STRIDE} (seeds per task), got {max_attempts}")
+    out: dict[str, list[TaskInstance]] = {}
+    skipped: dict[str, list[int]] = {}
+    for task in tasks:
+        env = PlayroomEnv(task=task, max_episode_steps=episode_length)
+        base = seed + TASK_NAMES.index(task) * SEED_STRIDE
+        out[task], skipped[task] = [], []
+        for k in range(max_attempts):
+            inst = solve_instance(env, task, base + k, episode_length)
+            if inst is None:
+                skipped[task].append(base + k)
+                continue
+            out[task].append(inst)
+            if progress is not None:
+                progress(1)
+            if len(out[task]) == n_per_task:
+                break
+        env.close()
+        if len(out[task]) < n_per_task:
+            raise ValueError(
+                f"task {task!r}: only {len(out[task])} of {n_per_task} solver runs succeeded in {max_attempts} "
+                "starts; the solver or the scene is broken"
+            )
+    return out, skipped
+
+
+def save_suite(
+    instances: dict[str, list[TaskInstance]],
+    skipped: dict[str, list[int]],
+    npz_path: Path | str,
+    version: str,
+    seed: int,
+) -> tuple[Path, Path]:
+    """Write a suite as ``<npz_path>`` (compressed arrays) + ``<npz_path minus .npz>.json`` (manifest)."""
+    npz_path = Path(npz_path)
+    npz_path.parent.mkdir(parents=True, exist_ok=True)
+    arrays: dict[str, np.ndarray] = {}
+    manifest_tasks: dict[str, dict] = {}
+    for task, insts in instances.items():
+        arrays[f"{task}/physics_state"] = np.stack([i.physics_state for i in insts])
+        arrays[f"{task}/goal"] = np.stack([i.goal for i in insts])
+        arrays[f"{task}/seed"] = np.array([i.meta["seed"] for i in insts], dtype=np.int64)
+        arrays[f"{task}/steps"] = np.array([i.meta["steps"] for i in insts], dtype=np.int32)
+        manifest_tasks[task] = {
+            "n": len(insts),
+            "seeds": [int(i.meta["seed"]) for i in insts],
+            "skipped_seeds": [int(s) for s in skipped.get(task, [])],
+            "mean_steps_to_success": float(np.mean(arrays[f"{task}/steps"])),
+            "solver": insts[0].meta["solver"],
+        }
+    np.savez_compressed(npz_path, **arrays)
+    manifest = {
+        "suite_version": version,
+        "generator_version": GENERATOR_VERSION,
+        "predicate_version": PREDICATE_VERSION,
+        "seed": seed,
+        "seed_stride": SEED_STRIDE,
+        "episode_length": EPISODE_LENGTH,
+        "goal": GOAL_DEFINITION,
+        "state_size": int(next(iter(arrays.values())).shape[1]) if arrays else 0,
+        "tasks": manifest_tasks,
+    }
+    json_path = npz_path.with_suffix(".json")
+    json_path.write_text(json.dumps(manifest, indent=1) + "\n")
+    return npz_path, json_path
+
+
+# ---------------------------------------------------------------------------------------------- loading
+def load_suite(
+    version: str = DEFAULT_VERSION, directory: Path | str | None = None
+) -> dict[str, list[TaskInstance]]:
+    """The suite's instances by task name (in ``TASK_NAMES`` order); parsed once per process, fresh lists.
+
+    Raises:
+        FileNotFoundError: when the version's files are missing (naming the available versions).
+        ValueError: when the suite's predicate version differs from ``tasks.PREDICATE_VERSION``, or the
+            files are inconsistent.
+    """
+    loaded = _load_cached(version, str(directory or SUITE_DIR))
+    return {task: list(insts) for task, insts in loaded.items()}
+
+
+@functools.lru_cache(maxsize=8)
+def _load_cached(version: str, directory: str) -> dict[str, tuple[TaskInstance, ...]]:
+    npz_path, json_path = suite_paths(version, directory)
+    if not npz_path.is_file() or not json_path.is_file():
+        found = sorted(p.stem.removeprefix("suite_") for p in Path(directory).glob("suite_*.json"))
+        raise FileNotFoundError(f"version: no suite {version!r} in {directory}; available: {found}")
+    manifest = json.loads(json_path.read_text())
+    if manifest.get("predicate_version") != PREDICATE_VERSION:
+        raise ValueError(
+            f"suite {version!r}: predicate_version {manifest.get('predicate_version')!r} does not match the "
+            f"current tasks.PREDICATE_VERSION {PREDICATE_VERSION!r}; regenerate it with `lerobot-play make-suite`"
+        )
+    out: dict[str, tuple[TaskInstance, ...]] = {}
+    with np.load(npz_path) as data:
+        for task in TASK_NAMES:
+            if task not in manifest["tasks"]:
+                continue
+            states, goals = data[f"{task}/physics_state"], data[f"{task}/goal"]
+            seeds, steps = data[f"{task}/seed"], data[f"{task}/steps"]
+            if not (len(states) == len(goals) == len(seeds) == len(steps) == manifest["tasks"][task]["n"]):
+                raise ValueError(f"suite {version!r}: task {task!r} has inconsistent array lengths")
+            out[task] = tuple(
+                TaskInstance(
+                    task=task,
+                    physics_state=states[i],
+                    goal=goals[i],
+                    predicate_version=manifest["predicate_version"],
+                    meta={
+                        "seed": int(seeds[i]),
+                        "steps": int(steps[i]),
+                        "suite_version": version,
+                        "generator": manifest["generator_version"],
+                    },
+                )
+                for i in range(len(states))
+            )
+    return out
+
+
+__all__ = ["load_suite", "generate_suite", "save_suite", "solve_instance", "suite_paths", "SUITE_SEED"]

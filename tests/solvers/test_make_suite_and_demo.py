@@ -1,0 +1,35 @@
+"""`lerobot-play make-suite` is deterministic (regenerates the shipped instances); `demo` writes its files."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from lerobot_play.envs.playroom.suite import load_suite
+from lerobot_play.scripts import demo, make_suite
+
+TASKS = ("push_red", "open_drawer", "grasp_flat")
+
+
+def test_make_suite_regenerates_the_shipped_instances(tmp_path):
+    out = tmp_path / "suite_v1.npz"
+    make_suite.main([f"--output={out}", "--n_per_task=2", f"--tasks={','.join(TASKS)}"])
+    manifest = json.loads(out.with_suffix(".json").read_text())
+    assert manifest["predicate_version"] == load_suite()["push_red"][0].predicate_version
+    regenerated = load_suite(directory=tmp_path)
+    shipped = load_suite()
+    assert set(regenerated) == set(TASKS)
+    for task in TASKS:
+        assert len(regenerated[task]) == 2
+        for new, old in zip(regenerated[task], shipped[task][:2], strict=True):
+            assert new.meta["seed"] == old.meta["seed"]
+            np.testing.assert_array_equal(new.physics_state, old.physics_state)
+            np.testing.assert_array_equal(new.goal, old.goal)
+
+
+def test_demo_writes_videos_and_contact_sheet(tmp_path, capsys):
+    demo.main([f"--output_dir={tmp_path}", "--tasks=push_blue", "--size=64"])
+    assert (tmp_path / "push_blue.mp4").stat().st_size > 0 or (tmp_path / "push_blue.gif").stat().st_size > 0
+    assert (tmp_path / "contact_sheet.png").stat().st_size > 0
+    assert "push_blue" in capsys.readouterr().out
