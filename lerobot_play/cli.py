@@ -16,7 +16,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "demo": ("lerobot_play.scripts.demo", "the small end-to-end CPU demo (the README's main command)"),
     "eval-report": ("lerobot_play.scripts.eval_report", "per-task success table + bar chart of a lerobot-eval run"),
     "hub": ("lerobot_play.scripts.hub", "push/pull datasets and policy checkpoints to the Hub or a Hub mirror"),
-    "make-suite": ("lerobot_play.scripts.make_suite", "generate the held-out task-instance suite (solver runs)"),
+    "make-suite": ("lerobot_play.scripts.make_suite", "generate the held-out evaluation suite (solver runs)"),
     "random": ("lerobot_play.scripts.random_play", "random-exploration baseline play (Gaussian human-stat actions)"),
     "record": ("lerobot_play.scripts.record", "record play (scripted operator or keyboard) as a crash-safe LeRobotDataset"),
 }
