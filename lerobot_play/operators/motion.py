@@ -31,6 +31,9 @@ MAX_FINGER_LEAD = 0.012
 """Controller leash of the finger targets to the actual opening (m) (controller.py)."""
 MAX_ROT_LEAD = 0.35
 """Controller leash of the orientation target to the actual orientation (rad) (controller.py)."""
+MAX_YAW_LAG = 0.5
+"""Largest gap kept between the yaw setpoint and the measured yaw (rad); a wrist that cannot follow
+(joint limit, contact) makes the setpoint give in instead of winding up."""
 ROT_STEP = 0.06
 """Largest orientation correction per step and axis (rad); the action bound is 0.1."""
 TREMOR_SIGMA = 0.0012
@@ -101,6 +104,11 @@ class Hand:
         self.ee_yaw = float(agent_pos[5])
         self.fingers_now = np.asarray(agent_pos[6:8], dtype=np.float64)
         self.actual_rot = euler_xyz_to_matrix(agent_pos[3:6])
+        lag = wrap_angle(self.yaw - self.ee_yaw)
+        if abs(lag) > MAX_YAW_LAG and self.orientation_override is None:
+            self.yaw = wrap_angle(
+                self.ee_yaw + np.sign(lag) * MAX_YAW_LAG
+            )  # the wrist cannot follow: give in
         if reset:
             self.target = self.ee.copy()
             self.yaw = self.ee_yaw

@@ -167,11 +167,15 @@ class PlayOperator:
         free = self.free_play_weight
         if held:
             return [
-                _Option("place_on_desk", sk.place_on_desk, 2.0),
-                _Option("place_near_drawer", lambda c: sk.place_on_desk(c, near_drawer=True), 1.2),
-                _Option("put_into_shelf", sk.put_into_shelf, 2.0 * (not _in_shelf(s))),
+                _Option("place_on_desk", sk.place_on_desk, 1.5),
+                _Option(
+                    "place_near_drawer",
+                    lambda c: sk.place_on_desk(c, near_drawer=True),
+                    0.8 + 2.0 * (s.drawer > 0.11),
+                ),
+                _Option("put_into_shelf", sk.put_into_shelf, 1.2 * (not _in_shelf(s))),
                 _Option("drop_into_drawer", sk.drop_into_drawer, 2.5 * (s.drawer > 0.1)),
-                _Option("stand_up", sk.stand_up, 2.0 * (s.block_long_axis_up() < 0.3)),
+                _Option("stand_up", sk.stand_up, 2.5 * (s.block_long_axis_up() < 0.3)),
                 _Option("wave_block", fp.wave_block, 0.6 * free, is_task=False),
             ]
         on_desk = _on_desk(s)
@@ -181,26 +185,30 @@ class PlayOperator:
             _Option("push_red", lambda c: sk.push_button(c, 0), 1.0),
             _Option("push_green", lambda c: sk.push_button(c, 1), 1.0),
             _Option("push_blue", lambda c: sk.push_button(c, 2), 1.0),
-            _Option("open_drawer", sk.open_drawer, 1.5 * (s.drawer < 0.08) + 0.2),
-            _Option("close_drawer", sk.close_drawer, (0.4 if _in_drawer(s) else 1.5) * (s.drawer > 0.03)),
+            _Option("open_drawer", sk.open_drawer, 2.0 * (s.drawer < 0.08) + 0.2),
+            _Option("close_drawer", sk.close_drawer, 1.5 * (s.drawer > 0.03)),
             _Option("open_sliding", sk.open_sliding, 1.5 * (s.door < 0.15) + 0.2),
             _Option("close_sliding", sk.close_sliding, 1.5 * (s.door > 0.1)),
-            _Option("grasp", sk.grasp, (3.0 if not on_desk else 2.5) * reachable),
-            _Option("rotate_left", lambda c: sk.rotate_block(c, 1.0), 1.0 * (on_desk and not upright)),
-            _Option("rotate_right", lambda c: sk.rotate_block(c, -1.0), 1.0 * (on_desk and not upright)),
+            _Option("grasp", sk.grasp, (2.0 if on_desk and not upright else 4.0) * reachable),
+            _Option("rotate_left", lambda c: sk.rotate_block(c, 1.0), 1.5 * (on_desk and not upright)),
+            _Option("rotate_right", lambda c: sk.rotate_block(c, -1.0), 1.5 * (on_desk and not upright)),
             _Option(
-                "sweep_left", lambda c: sk.sweep_sideways(c, 1.0), 0.8 * (on_desk and s.block_pos[1] < 0.15)
+                "sweep_left",
+                lambda c: sk.sweep_sideways(c, 1.0),
+                1.3 * (on_desk and s.block_pos[1] < 0.15) * (0.3 if upright else 1.0),
             ),
             _Option(
-                "sweep_right", lambda c: sk.sweep_sideways(c, -1.0), 0.8 * (on_desk and s.block_pos[1] > -0.2)
+                "sweep_right",
+                lambda c: sk.sweep_sideways(c, -1.0),
+                1.3 * (on_desk and s.block_pos[1] > -0.2) * (0.3 if upright else 1.0),
             ),
-            _Option("sweep_into_drawer", sk.sweep_into_drawer, 2.0 * (on_desk and _sweepable(s))),
-            _Option("knock", sk.knock_over, 2.0 * (on_desk and upright)),
+            _Option("sweep_into_drawer", sk.sweep_into_drawer, 5.0 * (on_desk and _sweepable(s))),
+            _Option("knock", sk.knock_over, 3.5 * (on_desk and upright)),
             _Option("reach_random", fp.reach_random, 1.2 * free, is_task=False),
             _Option("hover", fp.hover, 0.6 * free, is_task=False),
             _Option("fiddle_gripper", fp.fiddle_gripper, 0.5 * free, is_task=False),
             _Option("pause", fp.pause, 0.5 * free, is_task=False),
-            _Option("nudge_block", fp.nudge_block, 0.6 * free * on_desk, is_task=False),
+            _Option("nudge_block", fp.nudge_block, 0.6 * free * on_desk * (not upright), is_task=False),
         ]
 
 

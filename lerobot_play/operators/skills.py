@@ -38,6 +38,9 @@ DOOR_PUSH_BELOW_TOP = 0.045
 the palm stays above the handle's upper post (m)."""
 STAND_UP_RETREAT = 0.12
 """How far the hand backs off a block it has just stood up, before turning the wrist back (m)."""
+HOOK_BELOW_BAR = 0.008
+"""End-effector height below the drawer handle bar's centre when hooked: the pads cover the bar and the
+top of the front panel, so pushing does not ride over the panel (m)."""
 DRAWER_DROP_Z = -0.025
 """End-effector height when letting go of the block in the drawer (palm above the drawer walls) (m)."""
 
@@ -106,14 +109,16 @@ def push_button(ctx: OperatorContext, index: int) -> Motion:
 # ---------------------------------------------------------------------------------------------- drawer
 def _drawer_hook(ctx: OperatorContext) -> np.ndarray:
     y = layout.DRAWER_HOOK_Y_CLOSED - ctx.scene.drawer
-    return _xyz(layout.DRAWER_HANDLE_X + ctx.rng.uniform(-0.015, 0.015), y, layout.DRAWER_HANDLE_Z + 0.012)
+    return _xyz(
+        layout.DRAWER_HANDLE_X + ctx.rng.uniform(-0.015, 0.015), y, layout.DRAWER_HANDLE_Z - HOOK_BELOW_BAR
+    )
 
 
 def move_drawer(ctx: OperatorContext, opening: float) -> Motion:
     """Hook the closed fingers behind the drawer handle and slide the drawer to ``opening`` (m)."""
     hook = _drawer_hook(ctx)
     speed = _speed(ctx)
-    yield from travel(ctx, hook + _xyz(0, 0, 0.10), speed, z=0.16, fingers=CLOSED, yaw=0.0)
+    yield from travel(ctx, hook + _xyz(0, 0, 0.10), speed, z=0.16, fingers=CLOSED)
     yield from ctx.hand.move_to(hook, speed * 0.5, max_s=2.0, tol=0.008)
     goal_y = layout.DRAWER_HOOK_Y_CLOSED - opening
     # pulling leans on the bar (the bar is further out than the hook point), pushing on the panel
@@ -146,7 +151,7 @@ def move_door(ctx: OperatorContext, position: float) -> Motion:
     z = layout.DOOR_HANDLE_Z[1] - DOOR_PUSH_BELOW_TOP + ctx.rng.uniform(-0.005, 0.008)
     x = layout.DOOR_HANDLE_X + ctx.rng.uniform(-0.006, 0.004)
     speed = _speed(ctx)
-    yield from travel(ctx, _xyz(x, handle_y + offset, z), speed, z=0.2, fingers=CLOSED, yaw=0.0, tol=0.01)
+    yield from travel(ctx, _xyz(x, handle_y + offset, z), speed, z=0.2, fingers=CLOSED, tol=0.01)
     goal_y = layout.DOOR_HANDLE_Y_CLOSED - position + offset - side * 0.01
     yield from ctx.hand.move_to(_xyz(x, goal_y, z), ctx.rng.uniform(0.08, 0.2), max_s=4.0)
     yield from ctx.hand.move_to(_xyz(x - 0.08, ctx.hand.ee[1], z + 0.08), speed, tol=0.02)
@@ -225,7 +230,7 @@ def put_into_shelf(ctx: OperatorContext) -> Motion:
     y = ctx.rng.uniform(0.09, 0.21)
     speed = _speed(ctx)
     yield from travel(
-        ctx, _xyz(x, y, layout.CABINET_TOP_Z + 0.04), speed, z=SHELF_TRAVEL_Z, yaw=0.0, tol=0.012, max_s=3.0
+        ctx, _xyz(x, y, layout.CABINET_TOP_Z + 0.04), speed, z=SHELF_TRAVEL_Z, tol=0.012, max_s=3.0
     )
     yield from release(ctx, retreat=0.16)
 
@@ -268,9 +273,8 @@ def push_block(ctx: OperatorContext, direction: np.ndarray, distance: float, hei
     extent = 0.075  # block half diagonal plus the finger pad
     start = s.block_pos[:2] - d * (extent + ctx.rng.uniform(0.0, 0.03)) + _jitter(ctx, 0.008, 2)
     z = height
-    yaw = float(np.clip(wrap_angle(np.arctan2(d[1], d[0])), -np.pi / 2, np.pi / 2))
-    speed = _speed(ctx)
-    yield from travel(ctx, _xyz(*start, z), speed, z=0.14, fingers=CLOSED, yaw=yaw, tol=0.01, max_s=3.0)
+    speed = _speed(ctx)  # closed fingers push the same at any yaw: keep the wrist as it is
+    yield from travel(ctx, _xyz(*start, z), speed, z=0.14, fingers=CLOSED, tol=0.01, max_s=3.0)
     end = start + d * (distance + extent)
     yield from ctx.hand.move_to(_xyz(*end, z), ctx.rng.uniform(0.08, 0.22), max_s=3.0)
     yield from ctx.hand.move_to(ctx.hand.ee - _xyz(*(d * 0.04), -0.1), speed, tol=0.02)
