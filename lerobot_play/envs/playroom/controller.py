@@ -103,20 +103,24 @@ class DeltaEEController:
         if not all(map(math.isfinite, a)):
             raise ValueError(f"action: expected finite values, got {a}")
         a = [min(max(a[i], lo[i]), hi[i]) for i in range(8)]
-        p = self.physics
-        ee = p.ee_pos()
-        err = self._err
-        # 1. position target: integrate, clip to the workspace box, leash to the actual end-effector
-        t = self.target_pos
+        self._update_position_target(a)
+        self._update_orientation_target(a)
+        self.physics.set_arm_ctrl(self._solve_ik(), self._update_finger_targets(a))
+
+    def _update_position_target(self, a: list[float]) -> None:
+        """Integrate, clip to the workspace box, leash to the actual end-effector; fills err[0:3]."""
+        ee, t, err = self.physics.ee_pos(), self.target_pos, self._err
         for i in range(3):
             e_i = float(ee[i])
             v = min(max(t[i] + a[i], self._ws_lo[i]), self._ws_hi[i])
             v = min(max(v, e_i - MAX_POS_LEAD), e_i + MAX_POS_LEAD)
             t[i] = v
             err[i] = v - e_i
-        # 2. orientation target: world-frame increment exp(w) * target, leashed to the actual orientation
+
+    def _update_orientation_target(self, a: list[float]) -> None:
+        """Target = exp(w) * target (world-frame increment), leashed to the actual orientation; fills err[3:6]."""
         quat, tq, tmp = self._quat, self.target_quat, self._tmp_quat
-        mujoco.mju_mat2Quat(quat, p.ee_xmat())
+        mujoco.mju_mat2Quat(quat, self.physics.ee_xmat())
         wx, wy, wz = a[3], a[4], a[5]
         angle = math.sqrt(wx * wx + wy * wy + wz * wz)
         if angle > 1e-12:
@@ -133,17 +137,19 @@ class DeltaEEController:
             rot *= MAX_ROT_LEAD / rot_err
             tq[:] = quat
             mujoco.mju_quatIntegrate(tq, rot, 1.0)
-        mujoco.mju_rotVecQuat(self._rot_world, rot, quat)
-        err[3:6] = self._rot_world
-        # 3. damped least squares with a null-space pull to the home posture:
-        #    dq = z + J^T (J J^T + lambda^2 I)^-1 (e - J z),  z = k (q_home - q)
+        mujoco.mju_rotVecQuat(self._rot_world, rot, quat)  # error in the world frame
+        self._err[3:6] = self._rot_world
+
+    def _solve_ik(self) -> np.ndarray:
+        """Joint targets q + dq, dq = z + J^T (J J^T + lambda^2 I)^-1 (e - J z), z = k (q_home - q)."""
+        p = self.physics
         p.ee_jacobian(self._jacp, self._jacr)
         j, jt, z, rhs, y, dq, qt = self._j, self._jt, self._z, self._rhs, self._y, self._dq, self._qt
         q = p.arm_qpos_view()
         np.multiply(q, -NULL_SPACE_GAIN, out=z)
         z += self._q_home_scaled
         np.matmul(j, z, out=rhs)
-        np.subtract(err, rhs, out=rhs)
+        np.subtract(self._err, rhs, out=rhs)
         a6 = self._a
         np.matmul(j, jt, out=a6)
         a6 += self._lam2_eye
@@ -151,18 +157,20 @@ class DeltaEEController:
         mujoco.mju_cholSolve(y, a6, rhs)
         np.matmul(jt, y, out=dq)
         dq += z
-        # joint targets: q + dq, limited per step and kept inside the joint ranges
+        # limited per step and kept inside the joint ranges
         np.minimum(dq, MAX_JOINT_STEP, out=dq)
         np.maximum(dq, -MAX_JOINT_STEP, out=dq)
         np.add(q, dq, out=qt)
         np.minimum(qt, self._qhi, out=qt)
         np.maximum(qt, self._qlo, out=qt)
-        # 4. fingers: integrate, leash to the actual opening, clip to the finger range
-        f = self.finger_target
-        fq = p.finger_qpos_view()
+        return qt
+
+    def _update_finger_targets(self, a: list[float]) -> np.ndarray:
+        """Integrate, leash to the actual opening, clip to the finger range."""
+        f, fq = self.finger_target, self.physics.finger_qpos_view()
         f_lo, f_hi = layout.FINGER_RANGE
         for i in range(2):
             actual = float(fq[i])
             v = min(max(f[i] + a[6 + i], actual - MAX_FINGER_LEAD), actual + MAX_FINGER_LEAD)
             f[i] = min(max(v, f_lo), f_hi)
-        p.set_arm_ctrl(qt, f)
+        return f

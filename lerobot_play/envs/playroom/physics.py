@@ -15,7 +15,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from lerobot_play.datasets.features import ENV_DIM, FULL_STATE_DIM, STATE_DIM
+from lerobot_play.datasets.features import FULL_STATE_DIM, STATE_DIM
 from lerobot_play.envs.playroom import layout
 from lerobot_play.envs.playroom.state import SceneState, _euler_from_rowmajor
 
@@ -341,4 +341,4 @@ def _quat_to_euler_xyz(q: np.ndarray) -> tuple[float, float, float]:
     return _euler_from_rowmajor(r)
 
 
-__all__ = ["PlayroomPhysics", "PhysicsUnstableError", "ENV_DIM", "STATE_DIM", "CAMERAS", "SCENE_XML"]
+__all__ = ["CAMERAS", "SCENE_XML", "PhysicsUnstableError", "PlayroomPhysics"]
