@@ -128,7 +128,14 @@ class Hand:
             rotvec = np.clip(_log_rot(desired @ self.target_rot.T), -ROT_STEP, ROT_STEP)
         action[3:6] = rotvec
         action[6:8] = d_fingers
-        np.clip(action, F.ACTION_LOW, F.ACTION_HIGH, out=action)
+        return self.mirror(action)
+
+    def mirror(self, action: np.ndarray) -> Action:
+        """Clip ``action`` to the bounds and update the controller mirror as the env will (returns it).
+
+        Also used for actions produced elsewhere (e.g. a task solver), to keep the mirror exact.
+        """
+        action = np.clip(np.asarray(action, dtype=np.float32), F.ACTION_LOW, F.ACTION_HIGH)
         # mirror the controller (it uses the same end-effector reading the next step sees)
         self.target = np.clip(self.target + action[0:3], layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
         self.target = np.clip(self.target, self.ee - MAX_POS_LEAD, self.ee + MAX_POS_LEAD)

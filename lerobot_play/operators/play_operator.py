@@ -27,6 +27,7 @@ from lerobot_play.envs.playroom.tasks import achieved_tasks
 from lerobot_play.operators import free_play as fp
 from lerobot_play.operators import skills as sk
 from lerobot_play.operators.motion import Hand
+from lerobot_play.operators.solver_skills import solver_skill
 
 PRODUCER = "play_operator/v1"
 """Producer id stored with every frame this operator records."""
@@ -43,6 +44,11 @@ button press count)."""
 MAX_BEHAVIOUR_S = 10.0
 """A behaviour that runs longer than this is cut off (s)."""
 _FPS = 30
+SOLVER_TASKS = frozenset(
+    {"push_red", "push_green", "push_blue", "open_drawer", "close_drawer", "open_sliding", "close_sliding",
+     "rotate_left", "rotate_right", "sweep_left", "sweep_right", "knock"}
+)  # fmt: skip
+"""Operator behaviours named like a task whose solver can start from any scene that allows the task."""
 
 
 @dataclass
@@ -72,10 +78,13 @@ class PlayOperator:
     Args:
         seed: the random seed (behaviour choice, parameters, tremor).
         free_play_weight: multiplier on the weights of free (non-task) behaviours.
+        solver_share: fraction of task attempts (of tasks with the same name as a Playroom task) made by the
+            team's scripted solvers instead of the operator's own skills.
     """
 
     seed: int = 0
     free_play_weight: float = 1.0
+    solver_share: float = 0.5
     behaviour: str = "idle"
     started: Counter = field(default_factory=Counter)
     _gen: Iterator[np.ndarray] | None = None
@@ -159,7 +168,10 @@ class PlayOperator:
             return option
         options = [o for o in self._options() if o.weight > 0]
         weights = np.array([o.weight * FAILURE_DISCOUNT ** self._fails[o.name] for o in options])
-        return options[int(self.rng.choice(len(options), p=weights / weights.sum()))]
+        option = options[int(self.rng.choice(len(options), p=weights / weights.sum()))]
+        if option.name in SOLVER_TASKS and self.rng.random() < self.solver_share:
+            return _Option(f"solver_{option.name}", solver_skill(option.name), option.weight)
+        return option
 
     def _options(self) -> list[_Option]:
         s, ctx = self.ctx.scene, self.ctx
