@@ -31,22 +31,19 @@ sweep_left/right    flat block; push/roll it 10 cm sideways on the desk, not car
 from __future__ import annotations
 
 import logging
-import os
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
 
-import gymnasium as gym  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from gymnasium import spaces  # noqa: E402
-
-from lerobot_play.datasets import features as F  # noqa: E402
-from lerobot_play.envs.playroom import scenes  # noqa: E402
-from lerobot_play.envs.playroom.controller import DeltaEEController  # noqa: E402
-from lerobot_play.envs.playroom.instances import TaskInstance  # noqa: E402
-from lerobot_play.envs.playroom.physics import CAMERAS, PhysicsUnstableError, PlayroomPhysics  # noqa: E402
-from lerobot_play.envs.playroom.state import SceneState  # noqa: E402
-from lerobot_play.envs.playroom.tasks import PREDICATE_VERSION, TASK_NAMES, Task, get_task  # noqa: E402
+from lerobot_play.datasets import features as F
+from lerobot_play.envs.playroom import scenes
+from lerobot_play.envs.playroom.controller import DeltaEEController
+from lerobot_play.envs.playroom.instances import TaskInstance
+from lerobot_play.envs.playroom.physics import CAMERAS, PhysicsUnstableError, PlayroomPhysics
+from lerobot_play.envs.playroom.state import SceneState
+from lerobot_play.envs.playroom.tasks import PREDICATE_VERSION, TASK_NAMES, Task, get_task
 
 logger = logging.getLogger(__name__)
 
