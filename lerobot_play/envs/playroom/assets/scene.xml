@@ -78,10 +78,4 @@ everything collides with the scene (conaffinity 1). -->
          ctrl="0 -0.4141 0 -2.5842 0 2.1701 0  0.04 0.04"/>
   </keyframe>
 
-  <sensor>
-    <framepos name="sensor/ee_pos" objtype="site" objname="gripper/ee"/>
-    <framequat name="sensor/ee_quat" objtype="site" objname="gripper/ee"/>
-    <framepos name="sensor/block_pos" objtype="body" objname="block"/>
-    <framequat name="sensor/block_quat" objtype="body" objname="block"/>
-  </sensor>
 </mujoco>
