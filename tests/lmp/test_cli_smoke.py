@@ -77,12 +77,20 @@ def test_lerobot_train_lmp_checkpoint(trained_lmp):
     assert policy.kl_weight == policy.config.kl_beta
 
 
-def _eval_report_checks(eval_dir: Path) -> None:
-    out = _run([str(BIN / "lerobot-play"), "eval-report", f"--eval_info={eval_dir / 'eval_info.json'}"])
+def _eval_report_checks(eval_dir: Path, capsys=None) -> None:
+    """``lerobot-play eval-report`` on ``eval_dir/eval_info.json``: as a subprocess, or in-process with capsys."""
+    args = [f"--eval_info={eval_dir / 'eval_info.json'}"]
+    if capsys is None:
+        stdout = _run([str(BIN / "lerobot-play"), "eval-report", *args]).stdout
+    else:
+        from lerobot_play.scripts.eval_report import main
+
+        main(args)
+        stdout = capsys.readouterr().out
     report = (eval_dir / "eval_report.md").read_text()
     for name in EVAL_TASKS:
         assert f"| {name} |" in report
-    assert "2-task average" in report and "eval_report.png" in out.stdout
+    assert "2-task average" in report and "eval_report.png" in stdout
     assert (eval_dir / "eval_report.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -101,9 +109,9 @@ def _instance(task: str, seed: int):
     return instance
 
 
-def test_stock_eval_loop_with_goal_instances_then_eval_report(trained_lmp, tmp_path):
-    """Stock lerobot-eval's ``eval_policy_all`` (the loop the CLI runs) on real Playroom envs that carry
-    a goal: the CLI itself needs the held-out suite module, which this checkout may not have."""
+def test_stock_eval_loop_with_goal_instances_then_eval_report(trained_lmp, tmp_path, capsys):
+    """Fallback when the held-out suite has no data (the CLI test below then skips): stock lerobot-eval's
+    ``eval_policy_all`` (the loop the CLI runs) on real Playroom envs with instances made here."""
     from functools import partial
 
     import gymnasium as gym
@@ -117,6 +125,8 @@ def test_stock_eval_loop_with_goal_instances_then_eval_report(trained_lmp, tmp_p
     from lerobot_play.envs.playroom.env import PlayroomEnv
     from lerobot_play.policies.lmp.modeling_lmp import LMPPolicy
 
+    if _suite_ready():
+        pytest.skip("the held-out suite is available: the lerobot-eval CLI test covers this")
     env_cfg = PlayroomEnvConfig(task=",".join(EVAL_TASKS), episode_length=6, include_goal=False)
     kwargs = {**env_cfg.gym_kwargs, "include_goal": True, "render_mode": None}
     envs = {
@@ -141,7 +151,14 @@ def test_stock_eval_loop_with_goal_instances_then_eval_report(trained_lmp, tmp_p
     eval_dir = tmp_path / "eval"
     eval_dir.mkdir()
     (eval_dir / "eval_info.json").write_text(json.dumps(info, indent=2))  # as lerobot-eval writes it
-    _eval_report_checks(eval_dir)
+    _eval_report_checks(eval_dir, capsys)
+
+
+def _suite_ready() -> bool:
+    """Whether the env config finds held-out instances (so the env emits the ``goal`` observation)."""
+    from lerobot_play.envs.playroom.config import PlayroomEnvConfig
+
+    return bool(PlayroomEnvConfig(task=",".join(EVAL_TASKS)).include_goal)
 
 
 def test_lerobot_eval_cli_two_tasks_then_eval_report(trained_lmp, tmp_path):
