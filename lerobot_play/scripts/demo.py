@@ -122,7 +122,7 @@ def contact_sheet(tiles: list[tuple[str, bool, np.ndarray]], path: Path) -> Path
         x, y = (k % cols) * w, (k // cols) * (h + LABEL_HEIGHT)
         sheet.paste(Image.fromarray(frame), (x, y))
         draw.text(
-            (x + 4, y + h + 3), f"{task} {'ok' if ok else 'FAILED'}", fill=(0, 110, 0) if ok else (200, 0, 0)
+            (x + 4, y + h + 3), f"{task}: {'ok' if ok else 'FAILED'}", fill=(0, 110, 0) if ok else (200, 0, 0)
         )
     sheet.save(path)
     return path
