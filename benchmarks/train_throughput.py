@@ -12,7 +12,7 @@ LSTM, bf16 autocast) two ways, interleaved in rounds so machine noise hits both 
 
 Prints samples/s for both and ends with ``loader_efficiency=<real / in-memory>``.
 
-Usage: ``.venv/bin/python benchmarks/train_throughput.py [--minutes=30] [--steps=30] [--num_workers=0]``
+Usage: ``.venv/bin/python benchmarks/train_throughput.py [--minutes=30] [--steps=30] [--num_workers=N]``
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ def write_dataset(root: Path, minutes: float, seed: int = 0) -> None:
     ds.finalize()
 
 
-def build(root: Path, num_workers: int, batch_size: int):
+def build(root: Path, num_workers: int | None, batch_size: int):
     """Dataset, policy, processors, loader, optimizer and accelerator, as lerobot-train builds them."""
     from accelerate import Accelerator
     from lerobot.configs.train import TrainPipelineConfig
@@ -70,6 +70,7 @@ def build(root: Path, num_workers: int, batch_size: int):
     from lerobot.datasets.factory import make_dataset
     from lerobot.optim.factory import make_optimizer_and_scheduler
     from lerobot.policies.factory import make_policy, make_pre_post_processors
+    from lerobot.scripts.lerobot_train import _dataloader_worker_kwargs
 
     import lerobot_play  # noqa: F401  (registers play_bc)
 
@@ -78,8 +79,9 @@ def build(root: Path, num_workers: int, batch_size: int):
         f"--dataset.root={root}",
         "--dataset.video_backend=pyav",
         f"--batch_size={batch_size}",
-        f"--num_workers={num_workers}",
     ]
+    if num_workers is not None:
+        cli_args.append(f"--num_workers={num_workers}")
     # exactly what `lerobot-train --config_path=configs/train_play_bc_cpu.json <cli_args>` parses
     cfg = TrainPipelineConfig.from_pretrained(str(CONFIG_FILE), cli_args=cli_args)
     cfg.validate()
@@ -105,8 +107,7 @@ def build(root: Path, num_workers: int, batch_size: int):
         sampler=sampler,
         pin_memory=False,
         drop_last=False,
-        prefetch_factor=cfg.prefetch_factor if cfg.num_workers > 0 else None,
-        persistent_workers=cfg.persistent_workers and cfg.num_workers > 0,
+        **_dataloader_worker_kwargs(cfg),  # lerobot-train's own worker settings (spawn context, prefetch)
     )
     return cfg, dataset, policy, pre, optimizer, scheduler, accelerator, loader
 
@@ -117,7 +118,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=30, help="timed steps per path")
     parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds (steps split among them)")
     parser.add_argument("--batch_size", type=int, default=64)
-    parser.add_argument("--num_workers", type=int, default=0)
+    parser.add_argument("--num_workers", type=int, default=None, help="default: the config file's (2)")
     parser.add_argument("--root", type=Path, default=None, help="reuse/keep the dataset here")
     args = parser.parse_args()
 
