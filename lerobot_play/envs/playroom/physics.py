@@ -30,8 +30,8 @@ EE_SITE = "gripper/ee"
 BLOCK_JOINT = "block/free"
 DOOR_JOINT = "door/joint"
 DRAWER_JOINT = "drawer/joint"
-CAMERAS = ("side", "opposite")
-"""Cameras in the scene: "side" looks from the robot's right, "opposite" from beyond the cabinet."""
+CAMERAS = ("side", "opposite", "top")
+"""Cameras: "side" looks from the robot's right, "opposite" from beyond the cabinet, "top" from above the desk."""
 
 _STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 _LIGHTS = slice(0, 3)  # userdata: light on/off

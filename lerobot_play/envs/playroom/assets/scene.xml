@@ -62,6 +62,7 @@ everything collides with the scene (conaffinity 1). -->
     <geom name="desk/leg_d" type="box" size="0.025 0.025 0.36" pos="0.82 0.52 -0.39" class="visual" rgba="0.4 0.35 0.3 1"/>
     <camera name="opposite" pos="1.35 -0.05 0.75" xyaxes="0.05 1 0 -0.5 0.02 0.86" fovy="50"/>
     <camera name="side" pos="0.35 -1.25 0.85" xyaxes="1 0 0 0 0.55 0.84" fovy="55"/>
+    <camera name="top" pos="0.30 0.0 1.05" xyaxes="0 -1 0 0.94 0 0.34" fovy="55"/>
   </worldbody>
 
   <include file="arm.xml"/>
