@@ -177,3 +177,11 @@ def test_policy_refuses_a_dataset_without_the_environment_state(goal_dataset_met
     )
     with pytest.raises(ValueError, match="needs input feature 'observation.environment_state'"):
         get_policy_class("lmp")(cfg, dataset_meta=goal_dataset_meta)
+
+
+def test_drop_n_last_frames_follows_the_shortest_window():
+    from lerobot.policies.factory import make_policy_config
+
+    assert make_policy_config("lmp").drop_n_last_frames == 31
+    assert make_policy_config("gcbc", window_min_length=16, window_max_length=32).drop_n_last_frames == 15
+    assert make_policy_config("lmp", drop_n_last_frames=0).drop_n_last_frames == 0

@@ -50,9 +50,10 @@ class GoalConditionedConfig(PreTrainedConfig):
         window_min_length: shortest training window in steps (Play-BC: 32; MCIL: 16).
         window_max_length: longest training window in steps (Play-BC: 64; MCIL: 32). A window that would
             run past its episode's end is cut there; its goal is its last real step.
-        drop_n_last_frames: frames at the end of each episode that never start a window. The default
-            ``window_min_length - 1`` (31) makes every window hold at least ``window_min_length`` real
-            steps; set 0 to start windows everywhere (then short end-of-episode windows occur).
+        drop_n_last_frames: frames at the end of each episode that never start a window. Unset (None), it
+            becomes ``window_min_length - 1`` (31 by default), so every window holds at least
+            ``window_min_length`` real steps; set 0 to start windows everywhere (then short
+            end-of-episode windows occur).
         replan_every: acting: every this many ``select_action`` calls the policy re-plans (LMP: a new z
             from the prior given the current state and goal) and restarts its decoder state, as every
             training window starts from a zero state (paper: 32 steps, ~1 Hz at 30 Hz).
@@ -83,7 +84,7 @@ class GoalConditionedConfig(PreTrainedConfig):
     # Training windows (hindsight relabelled).
     window_min_length: int = 32
     window_max_length: int = 64
-    drop_n_last_frames: int = 31
+    drop_n_last_frames: int | None = None
 
     # Acting.
     replan_every: int = 32
@@ -120,6 +121,8 @@ class GoalConditionedConfig(PreTrainedConfig):
         )
         for name in ("temperature", "optimizer_lr", "input_clip"):
             self._check(name, getattr(self, name) > 0, "> 0")
+        if self.drop_n_last_frames is None:
+            self.drop_n_last_frames = self.window_min_length - 1
         self._check("drop_n_last_frames", self.drop_n_last_frames >= 0, ">= 0")
         action_mode = self.normalization_mapping.get("ACTION")
         if action_mode is not NormalizationMode.MIN_MAX:
