@@ -106,3 +106,21 @@ def test_keyboard_gripper_toggle_and_episode_events():
     assert cmd.pop_episode_event() == "discard"
     cmd.on_key(ord("W"), now=0.0)  # letters belong to the viewer: ignored
     assert not cmd.action(0.0, np.array([0.0, 0.0]))[:6].any()
+
+
+def test_record_with_a_camera_writes_decodable_video(tmp_path):
+    root = tmp_path / "cam"
+    record.main(
+        [
+            f"--output_dir={root}",
+            "--minutes=0.03",
+            "--episode_seconds=1",
+            "--cameras=[side]",
+            "--image_size=64",
+        ]
+    )
+    ds = _load(root)
+    key = F.OBS_IMAGES_PREFIX + "side"
+    assert key in ds.meta.video_keys
+    frame = ds[len(ds) // 2][key]
+    assert tuple(frame.shape) == (3, 64, 64) and float(frame.std()) > 0.01  # a real rendered image
