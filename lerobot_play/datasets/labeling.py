@@ -21,8 +21,8 @@ import numpy as np
 
 from lerobot_play.datasets import features as F
 
-WINDOW_STEPS = 150
-"""Longest start-to-success span a label may cover (steps; 5 s at 30 Hz)."""
+WINDOW_STEPS = 300
+"""Longest start-to-success span a label may cover (steps; 10 s at 30 Hz: a grasp-carry-place task takes 6-9 s)."""
 START_STRIDE = 15
 """Steps between window starts."""
 NOW_STRIDE = 3

@@ -185,7 +185,7 @@ class PlayOperator:
                     lambda c: sk.place_on_desk(c, near_drawer=True),
                     0.8 + 2.0 * (s.drawer > 0.11),
                 ),
-                _Option("put_into_shelf", sk.put_into_shelf, 1.2 * (not _in_shelf(s))),
+                _Option("put_into_shelf", sk.put_into_shelf, 2.5 * (not _in_shelf(s))),
                 _Option("drop_into_drawer", sk.drop_into_drawer, 2.5 * (s.drawer > 0.1)),
                 _Option("stand_up", sk.stand_up, 2.5 * (s.block_long_axis_up() < 0.3)),
                 _Option("wave_block", fp.wave_block, 0.6 * free, is_task=False),

@@ -79,8 +79,9 @@ def holding(ctx: OperatorContext) -> bool:
     return near and squeezing and HOLD_WIDTH[0] <= width <= HOLD_WIDTH[1]
 
 
-def grasp_yaw(ctx: OperatorContext) -> float:
-    """Gripper yaw that closes the fingers across a 0.05 m face of the block, nearest to the current yaw."""
+def grasp_yaw(ctx: OperatorContext, turn: float = 0.0) -> float:
+    """Gripper yaw that closes the fingers across a 0.05 m face of the block, nearest to the current yaw;
+    with a planned in-hand ``turn`` (rad), the one that ends the turn nearest to yaw 0 (wrist range)."""
     r = ctx.scene.block_rotation()
     if ctx.scene.block_long_axis_up() > 0.7:  # upright: close across the local y (or z) faces
         axis = r[:2, 1] if np.hypot(*r[:2, 1]) > np.hypot(*r[:2, 2]) else r[:2, 2]
@@ -89,6 +90,8 @@ def grasp_yaw(ctx: OperatorContext) -> float:
         axis = np.array([-long_axis[1], long_axis[0]])
     base = float(np.arctan2(-axis[0], axis[1]))  # fingers close along (-sin yaw, cos yaw)
     candidates = [wrap_angle(base + k * np.pi) for k in (-1, 0, 1)]
+    if turn:
+        return min(candidates, key=lambda c: abs(c + turn))
     candidates = [c for c in candidates if abs(c) <= np.pi / 2 + 1e-6] or [wrap_angle(base)]
     return min(candidates, key=lambda c: abs(wrap_angle(c - ctx.hand.yaw)))
 
@@ -168,7 +171,7 @@ def close_sliding(ctx: OperatorContext) -> Motion:
 
 
 # ---------------------------------------------------------------------------------------------- block
-def grasp(ctx: OperatorContext, lift_to: float | None = None) -> Motion:
+def grasp(ctx: OperatorContext, lift_to: float | None = None, turn: float = 0.0) -> Motion:
     """Pick the block up from wherever it lies (desk, drawer, shelf): align, descend, close, lift."""
     s = ctx.scene
     upright = s.block_long_axis_up() > 0.7
@@ -177,7 +180,7 @@ def grasp(ctx: OperatorContext, lift_to: float | None = None) -> Motion:
     point = _xyz(*(s.block_pos[:2] + along[:2] + _jitter(ctx, 0.004, 2)), z_grip)
     if s.block_pos[2] < layout.DESK_HEIGHT - 0.02:  # in the drawer: centre the palm between its walls
         point[0] = np.clip(point[0], layout.DRAWER_HANDLE_X - 0.01, layout.DRAWER_HANDLE_X + 0.01)
-    yaw = grasp_yaw(ctx)
+    yaw = grasp_yaw(ctx, turn)
     speed = _speed(ctx)
     clearance = SHELF_TRAVEL_Z if s.block_pos[2] > layout.CABINET_TOP_Z - 0.01 else TRAVEL_Z
     yield from travel(ctx, point + _xyz(0, 0, 0.08), speed, z=clearance, fingers=OPEN, yaw=yaw, tol=0.015)
@@ -213,12 +216,11 @@ def place_on_desk(ctx: OperatorContext, near_drawer: bool = False) -> Motion:
 
 def rotate_block(ctx: OperatorContext, direction: float) -> Motion:
     """Grasp the block, turn it about 90 degrees left (+1) or right (-1) about z, and put it down."""
-    yield from grasp(ctx, lift_to=ctx.rng.uniform(0.07, 0.12))
+    turn = direction * ctx.rng.uniform(1.45, 1.75)
+    yield from grasp(ctx, lift_to=ctx.rng.uniform(0.07, 0.12), turn=turn)
     if not holding(ctx):
         return
-    goal = ctx.hand.yaw + direction * ctx.rng.uniform(1.45, 1.75)
-    if abs(goal) > np.pi * 0.95:  # the wrist cannot turn further: a person would regrasp; we give up
-        goal = ctx.hand.yaw + direction * 0.0
+    goal = ctx.hand.yaw + turn
     yield from ctx.hand.rotate_to(goal, rate=ctx.rng.uniform(0.8, 1.6))
     yield from ctx.hand.move_to(_xyz(*ctx.hand.ee[:2], layout.BLOCK_FLAT_Z + 0.012), 0.1, tol=0.01, max_s=2.0)
     yield from release(ctx)
