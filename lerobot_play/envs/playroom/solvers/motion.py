@@ -42,6 +42,8 @@ STALL_STEPS = 10
 """A move whose end effector advanced less than ``STALL_DIST`` in this many steps is blocked (steps)."""
 STALL_DIST = 0.005
 """See ``STALL_STEPS`` (m)."""
+YAW_STALL = 0.01
+"""A yaw error that shrank less than this in ``STALL_STEPS`` steps no longer improves (rad)."""
 TREMOR_TAU_S = 0.25
 """Correlation time of the optional tremor (s)."""
 
@@ -152,19 +154,24 @@ class Mover:
         """
         goal = np.clip(np.asarray(goal, dtype=np.float64), layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
         v = 0.0
-        history: list[np.ndarray] = []
+        history: list[tuple[np.ndarray, float]] = []
         for _ in range(max_steps):
             if until is not None and until():
                 return True
             err = goal - self.target
             dist = float(np.linalg.norm(err))
-            yaw_ok = yaw is None or abs(wrap_angle(yaw - self.ee_yaw)) < yaw_tol
-            if float(np.linalg.norm(goal - self.ee)) < tol and yaw_ok:
+            yaw_err = 0.0 if yaw is None else abs(wrap_angle(yaw - self.ee_yaw))
+            if float(np.linalg.norm(goal - self.ee)) < tol and yaw_err < yaw_tol:
                 return True
-            history.append(self.ee)
-            blocked = stall and dist < 1e-4 and len(history) > STALL_STEPS and yaw_ok
-            if blocked and float(np.linalg.norm(history[-1] - history[-1 - STALL_STEPS])) < STALL_DIST:
-                return False
+            history.append((self.ee, yaw_err))
+            commanded = dist < 1e-4 and (yaw is None or abs(wrap_angle(yaw - self.yaw)) < 1e-3)
+            if stall and commanded and len(history) > STALL_STEPS:
+                old_ee, old_yaw_err = history[-1 - STALL_STEPS]
+                still = float(np.linalg.norm(self.ee - old_ee)) < STALL_DIST
+                if (
+                    still and old_yaw_err - yaw_err < YAW_STALL
+                ):  # blocked by contact, or the wrist is at its limit
+                    return False
             v = min(speed, v + accel * DT, float(np.sqrt(2.0 * accel * dist)))
             step = min(v * DT, dist)
             d_pos = err * (step / dist) if dist > 1e-9 else np.zeros(3)
@@ -192,8 +199,13 @@ class Mover:
 
     def turn_to(self, yaw: float, rate: float = YAW_RATE, max_steps: int = 90) -> Motion:
         """Turn the gripper about world z to ``yaw`` (rad, relative to home) while holding position."""
+        errors: list[float] = []
         for _ in range(max_steps):
-            if abs(wrap_angle(yaw - self.ee_yaw)) < YAW_TOL:
+            errors.append(abs(wrap_angle(yaw - self.ee_yaw)))
+            if errors[-1] < YAW_TOL:
                 return True
+            at_goal = abs(wrap_angle(yaw - self.yaw)) < 1e-3
+            if at_goal and len(errors) > STALL_STEPS and errors[-1 - STALL_STEPS] - errors[-1] < YAW_STALL:
+                return False  # the wrist does not get closer
             yield self.emit(np.zeros(3), self._yaw_step(yaw, rate))
         return False

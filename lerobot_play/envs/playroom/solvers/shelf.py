@@ -39,17 +39,43 @@ class ShelfParams(GraspParams):
     place_x: float | None = None
     place_y: float | None = None
 
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        for name in ("place_x", "place_y"):
+            v = getattr(self, name)
+            if v is not None and not np.isfinite(v):
+                raise ValueError(f"{name}: expected a finite position (m) or None, got {v!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class PutIntoShelfParams(ShelfParams):
+    """Shelf parameters; ``place_x``/``place_y`` are drawn inside the cubby, away from its walls."""
+
+    @classmethod
+    def _sample_fields(cls, rng: np.random.Generator) -> dict:
+        return super()._sample_fields(rng) | {
+            "place_x": float(rng.uniform(0.625, 0.665)),
+            "place_y": float(rng.uniform(0.10, 0.20)),
+        }
+
+
+@dataclasses.dataclass(frozen=True)
+class PullOutOfShelfParams(ShelfParams):
+    """Shelf parameters; ``place_x``/``place_y`` are drawn in the middle of the play area on the desk."""
+
+    @classmethod
+    def _sample_fields(cls, rng: np.random.Generator) -> dict:
+        return super()._sample_fields(rng) | {
+            "place_x": float(rng.uniform(0.32, 0.42)),
+            "place_y": float(rng.uniform(-0.05, 0.15)),
+        }
+
 
 class PutIntoShelfSolver(ScriptedSolver):
     """Grasp the block, carry it over the cubby, lower it in and let go."""
 
     task = "put_into_shelf"
-    Params = ShelfParams
-
-    @classmethod
-    def sample_place(cls, rng: np.random.Generator) -> dict:
-        """Random place point inside the cubby (for ``make_solver(..., **params)``)."""
-        return {"place_x": float(rng.uniform(0.62, 0.67)), "place_y": float(rng.uniform(0.10, 0.20))}
+    Params = PutIntoShelfParams
 
     def script(self) -> Iterator[Action]:
         p: ShelfParams = self.params
@@ -67,7 +93,7 @@ class PullOutOfShelfSolver(ScriptedSolver):
     """Grasp the block in the cubby, lift it out and put it down on the desk."""
 
     task = "pull_out_of_shelf"
-    Params = ShelfParams
+    Params = PullOutOfShelfParams
 
     def script(self) -> Iterator[Action]:
         p: ShelfParams = self.params
