@@ -13,7 +13,7 @@ started together on a barrier after their imports):
 Both phases produce ``--frames`` frames in total. Prints frames/s of both, then ``cloned_fps=<n>`` and, last,
 ``clone_efficiency=<cloned fps / env-only fps>``.
 
-    .venv/bin/python benchmarks/clone_throughput.py [--frames=40000] [--num_envs=64] [--num_workers=0]
+    .venv/bin/python benchmarks/clone_throughput.py [--frames=100000] [--num_envs=32] [--episode_seconds=60] [--num_workers=0]
 """
 
 from __future__ import annotations
@@ -128,10 +128,10 @@ def _worker(index: int, args: dict, barrier, results) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--frames", type=int, default=40_000, help="frames per phase, all workers together")
-    parser.add_argument("--num_envs", type=int, default=64, help="envs per worker (the policy batch)")
+    parser.add_argument("--frames", type=int, default=100_000, help="frames per phase, all workers together")
+    parser.add_argument("--num_envs", type=int, default=32, help="envs per worker (the policy batch)")
     parser.add_argument("--num_workers", type=int, default=0, help="worker processes (0 = one per core)")
-    parser.add_argument("--episode_seconds", type=float, default=10.0)
+    parser.add_argument("--episode_seconds", type=float, default=60.0, help="the paper's 1-min episodes")
     parser.add_argument("--env_threads", type=int, default=1, help="threads stepping each worker's envs")
     a = parser.parse_args()
     workers = a.num_workers or os.cpu_count() or 1

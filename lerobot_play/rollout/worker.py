@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from lerobot_play.datasets import features as F
+from lerobot_play.datasets.writer import EPISODE_SEED_KEY as EPISODE_SEED_COLUMN
 from lerobot_play.rollout.actors import ActorSpec
 from lerobot_play.rollout.env_batch import EnvBatch, EnvFactory, make_playroom_env
 from lerobot_play.rollout.plan import RolloutPlan
@@ -30,7 +31,6 @@ logger = logging.getLogger(__name__)
 
 PROGRESS_EVERY_STEPS = 10
 """Control steps between progress reports to the caller."""
-EPISODE_SEED_COLUMN = "episode_seed"
 
 
 @dataclass(frozen=True)
@@ -161,7 +161,7 @@ def run_shard(job: ShardJob, report: Callable[[int], None] | None = None) -> dic
                     for i, episode in enumerate(wave):
                         if episode not in todo:
                             continue
-                        if frames is not None and batch.alive[i]:
+                        if batch.alive[i]:
                             _write_episode(writer, plan.episode_seed(episode), *(f[i] for f in frames))
                         else:
                             dropped[episode] = batch.reasons[i]
