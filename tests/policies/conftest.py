@@ -66,3 +66,14 @@ def play_dataset(play_dataset_root):
     from lerobot.datasets import LeRobotDataset
 
     return LeRobotDataset("local/policy_test", root=play_dataset_root)
+
+
+@pytest.fixture(autouse=True)
+def _one_torch_thread():
+    """The test models are tiny: one intra-op thread is as fast, and far faster on a shared, busy box."""
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)

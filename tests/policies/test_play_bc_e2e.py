@@ -16,7 +16,8 @@ CLI_TIMEOUT_S = 240
 
 
 def _run(args: list[str]) -> subprocess.CompletedProcess:
-    out = subprocess.run(args, capture_output=True, text=True, timeout=CLI_TIMEOUT_S, env=dict(os.environ))
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}  # tiny model: one thread, robust on a busy machine
+    out = subprocess.run(args, capture_output=True, text=True, timeout=CLI_TIMEOUT_S, env=env)
     assert out.returncode == 0, f"{args[0]} failed:\n{out.stdout[-3000:]}\n{out.stderr[-5000:]}"
     return out
 
