@@ -23,6 +23,7 @@ import numpy as np
 
 from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import controller, layout
+from lerobot_play.envs.playroom.state import euler_xyz_to_matrix
 
 DT = 1.0 / F.FPS
 """Control period (s)."""
@@ -44,6 +45,9 @@ STALL_DIST = 0.005
 """See ``STALL_STEPS`` (m)."""
 YAW_STALL = 0.01
 """A yaw error that shrank less than this in ``STALL_STEPS`` steps no longer improves (rad)."""
+LEVEL_RATE = 0.9
+"""Rate at which the orientation target is turned back to "pointing straight down" (rad/s): the hand
+starts (or gets knocked) slightly tilted, and a tilted hand wedges on the block when pushing."""
 TREMOR_TAU_S = 0.25
 """Correlation time of the optional tremor (s)."""
 
@@ -73,6 +77,8 @@ class Mover:
         self._noise = np.zeros(3)
         self.target = np.zeros(3)
         self.yaw = 0.0
+        self.rot_target = np.eye(3)  # mirror of the controller's orientation target (relative to home)
+        self.rot_now = np.eye(3)
         self.finger_target = np.zeros(2)
         self.ee = np.zeros(3)
         self.ee_yaw = 0.0
@@ -84,9 +90,11 @@ class Mover:
         self.ee = np.asarray(agent_pos[0:3], dtype=np.float64)
         self.ee_yaw = float(agent_pos[5])
         self.fingers_now = np.asarray(agent_pos[6:8], dtype=np.float64)
+        self.rot_now = euler_xyz_to_matrix(agent_pos[3:6])
         if reset:
             self.target = self.ee.copy()
             self.yaw = self.ee_yaw
+            self.rot_target = self.rot_now.copy()
             self.finger_target = self.fingers_now.copy()
             self._noise[:] = 0.0
 
@@ -94,10 +102,11 @@ class Mover:
         """One action from desired deltas (clipped to the bounds); updates the target mirror."""
         action = np.zeros(F.ACTION_DIM, dtype=np.float32)
         action[0:3] = np.asarray(d_pos) + self._tremor()
-        action[5] = d_yaw
+        action[3:6] = self._level() + np.array([0.0, 0.0, d_yaw])
         if d_fingers is not None:
             action[6:8] = d_fingers
         np.clip(action, F.ACTION_LOW, F.ACTION_HIGH, out=action)
+        self._mirror_rotation(action[3:6].astype(np.float64))
         t = np.clip(self.target + action[0:3], layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
         self.target = np.clip(t, self.ee - controller.MAX_POS_LEAD, self.ee + controller.MAX_POS_LEAD)
         self.yaw = wrap_angle(self.yaw + float(action[5]))
@@ -105,6 +114,27 @@ class Mover:
         f = np.clip(self.finger_target + action[6:8], self.fingers_now - lead, self.fingers_now + lead)
         self.finger_target = np.clip(f, *layout.FINGER_RANGE)
         return action
+
+    def _level(self) -> np.ndarray:
+        """World-frame rotation increment that turns the orientation target towards level (same yaw)."""
+        r = self.rot_target
+        yaw = float(np.arctan2(r[1, 0], r[0, 0]))
+        c, s = np.cos(yaw), np.sin(yaw)
+        level = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        rotvec = _log_rotation(level @ r.T)
+        rotvec[2] = 0.0  # yaw is commanded separately
+        norm = float(np.linalg.norm(rotvec))
+        limit = LEVEL_RATE * DT
+        return rotvec * (limit / norm) if norm > limit else rotvec
+
+    def _mirror_rotation(self, rotvec: np.ndarray) -> None:
+        """Apply a world-frame increment to the target and leash it to the actual orientation, as the
+        controller does (in the home-relative frame, where world-frame increments act the same way)."""
+        self.rot_target = _exp_rotation(rotvec) @ self.rot_target
+        err = _log_rotation(self.rot_now.T @ self.rot_target)
+        angle = float(np.linalg.norm(err))
+        if angle > controller.MAX_ROT_LEAD:
+            self.rot_target = self.rot_now @ _exp_rotation(err * (controller.MAX_ROT_LEAD / angle))
 
     def idle(self) -> Action:
         """An action that keeps every target where it is."""
@@ -209,3 +239,23 @@ class Mover:
                 return False  # the wrist does not get closer
             yield self.emit(np.zeros(3), self._yaw_step(yaw, rate))
         return False
+
+
+def _exp_rotation(rotvec: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a rotation vector (Rodrigues)."""
+    angle = float(np.linalg.norm(rotvec))
+    if angle < 1e-12:
+        return np.eye(3)
+    k = rotvec / angle
+    kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * kx + (1.0 - np.cos(angle)) * (kx @ kx)
+
+
+def _log_rotation(r: np.ndarray) -> np.ndarray:
+    """Rotation vector of a rotation matrix (angles below pi)."""
+    cos = min(1.0, max(-1.0, 0.5 * (float(np.trace(r)) - 1.0)))
+    angle = float(np.arccos(cos))
+    axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    if angle < 1e-9:
+        return 0.5 * axis
+    return axis * (angle / (2.0 * np.sin(angle)))

@@ -40,9 +40,11 @@ MAX_STEER = 0.006
 """Largest sideways correction per step (m)."""
 KNOCK_MAX_ANGLE = 1.4
 """Largest knock heading from +x (rad): the hand pushes from the robot's side of the block."""
-KNOCK_MIN_RADIUS = 0.24
+KNOCK_MIN_RADIUS = 0.26
 """Like ``PUSHER_MIN_RADIUS`` for the knock, which pushes higher up where the arm reaches closer in (m)."""
-KNOCK_START_RADIUS = 0.26
+KNOCK_SIDEWAYS_X = 0.40
+"""A standing block beyond this x is knocked sideways (+-y): pushed towards +x it falls against the door (m)."""
+KNOCK_START_RADIUS = 0.30
 """A knock whose start point would be nearer the base than this pushes the block sideways (m)."""
 MAX_PUSH_LEAD = 0.015
 """The push target runs at most this far ahead of the hand (m): a blocked push does not wind up."""
@@ -180,8 +182,11 @@ class KnockSolver(ScriptedSolver):
 
     def script(self) -> Iterator[Action]:
         p = self.params
-        d = np.array([math.cos(p.angle), math.sin(p.angle)])
         b = self.scene.block_pos[:2]
+        heading = p.angle
+        if b[0] > KNOCK_SIDEWAYS_X:  # pushed away from the robot it would lean on the cabinet: push sideways
+            heading = math.copysign(math.pi / 2, p.angle if p.angle != 0.0 else -float(b[1]))
+        d = np.array([math.cos(heading), math.sin(heading)])
         behind = block_extent(self.scene, d) + PAD_THICKNESS + STANDOFF
         if float(np.hypot(*(b - d * behind))) < KNOCK_START_RADIUS:  # too near the base: push sideways
             tangent = np.array([-b[1], b[0]]) / float(np.linalg.norm(b))
