@@ -33,6 +33,7 @@ class PolicyRef:
         path: a ``pretrained_model`` directory (``lerobot-train``'s ``checkpoints/<step>/pretrained_model``).
     """
 
+    # A pretrained_model dir (lerobot-train: checkpoints/<step>/pretrained_model).
     path: str = ""
 
 
@@ -46,6 +47,7 @@ class CloneConfig(RolloutConfig):
     """
 
     policy: PolicyRef = field(default_factory=PolicyRef)
+    # Policy sampling temperature (> 0; default: the checkpoint's).
     temperature: float | None = None
 
     def __post_init__(self) -> None:

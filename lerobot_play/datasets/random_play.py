@@ -33,6 +33,7 @@ class RandomPlayConfig(RolloutConfig):
             default ``--initial_states``.
     """
 
+    # Human play dataset: the action statistics, and the default --initial_states.
     reference: str = ""
 
     def __post_init__(self) -> None:

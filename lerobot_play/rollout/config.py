@@ -39,18 +39,31 @@ class RolloutConfig:
         world_size: number of shard groups over all machines (default: ``$WORLD_SIZE`` or 1).
     """
 
+    # Run directory: shards/ while generating, the merged dataset/ at the end.
     output_dir: str = ""
+    # Play to generate, simulated hours at 30 Hz (rounded up to whole episodes).
     hours: float = 10.0
+    # Length of every episode in seconds (the paper: 60).
     episode_seconds: float = 60.0
+    # Run seed; every episode and wave seed derives from it.
     seed: int = 0
+    # Human play dataset dir to draw start states from, or "env" for the env's own resets.
     initial_states: str = ""
+    # "any" human frame or only "episode_start" frames.
     initial_frames: str = "any"
+    # Envs each worker steps together (the batch of one policy call).
     num_envs: int = 64
+    # Worker processes on this machine, one shard each (0 = one per CPU core).
     num_workers: int = 0
+    # Threads stepping each worker's envs.
     env_threads: int = 1
+    # Continue an interrupted run in output_dir from its completed episodes.
     resume: bool = False
+    # "auto" (merge when this process ran every shard), "only" (just merge), "never".
     merge: str = "auto"
+    # Shard group of this machine (default: $RANK or 0).
     rank: int | None = None
+    # Number of shard groups over all machines (default: $WORLD_SIZE or 1).
     world_size: int | None = None
 
     def __post_init__(self) -> None:
