@@ -186,3 +186,36 @@ def test_lerobot_eval_cli_two_tasks_then_eval_report(trained_lmp, tmp_path):
     info = json.loads((eval_dir / "eval_info.json").read_text())
     assert info["overall"]["n_episodes"] == len(EVAL_TASKS)
     _eval_report_checks(eval_dir)
+
+
+def test_lerobot_train_gcbc_from_its_config_file(goal_dataset_root, tmp_path):
+    """GCBC through stock lerobot-train, from configs/train_gcbc_cpu.json with tiny overrides."""
+    from lerobot_play.policies.gcbc.modeling_gcbc import GCBCPolicy
+
+    config_file = Path(__file__).resolve().parents[2] / "configs" / "train_gcbc_cpu.json"
+    out_dir = tmp_path / "out"
+    _run(
+        [
+            str(BIN / "lerobot-train"),
+            f"--config_path={config_file}",
+            "--dataset.repo_id=local/lmp_test",
+            f"--dataset.root={goal_dataset_root}",
+            "--dataset.video_backend=pyav",
+            "--policy.decoder_hidden_size=16",
+            "--policy.num_mixture_components=2",
+            "--policy.window_min_length=8",
+            "--policy.window_max_length=16",
+            "--policy.dtype=float32",
+            "--steps=2",
+            "--batch_size=4",
+            "--save_freq=2",
+            "--log_freq=1",
+            f"--output_dir={out_dir}",
+        ]
+    )
+    checkpoint = out_dir / "checkpoints" / "last" / "pretrained_model"
+    config = json.loads((checkpoint / "config.json").read_text())
+    assert (
+        config["type"] == "gcbc" and config["drop_n_last_frames"] == 7 and config["decoder_num_layers"] == 2
+    )
+    assert GCBCPolicy.from_pretrained(checkpoint).config.goal_space == "full"
