@@ -1,0 +1,81 @@
+"""Expected running time per stage, from costs measured on the 2-core development box (CPU, no GPU).
+
+The numbers were measured while other jobs kept the load average at 6-10 (see ``docs/pipeline.md``):
+a quiet machine is faster. The runner uses them for the plan (``--dry_run=true``) and the first ETA, then
+rescales the ETA by the measured/estimated ratio of the stages done so far.
+"""
+
+from __future__ import annotations
+
+import math
+
+from lerobot_play.pipeline.config import PipelineConfig
+
+CLI_STARTUP_S = 15.0
+"""Start of a stock LeRobot CLI process: imports + dataset/policy loading (measured 13-17 s, loaded box)."""
+RECORD_FRAMES_PER_S = 600.0
+"""Scripted play operator, frames/s (measured 637)."""
+CLONE_FRAMES_PER_S = 340.0
+"""Cloned play, tiny Play-BC, one worker, 6 envs (measured 341; docs/cloned_play.md for bigger runs)."""
+RANDOM_FRAMES_PER_S = 600.0
+"""Random exploration, one worker (measured 600)."""
+MERGE_S = 3.0
+"""In-process merge of a few datasets after the first LeRobot import (measured 1-3 s)."""
+EVAL_STEP_S = 0.012
+"""One control step of one eval env batch of 2 with a tiny LMP (wall, loaded box: 26 s CPU / 18 x 240)."""
+TRAIN_STEP_S = {
+    # (policy, hidden size) -> s per step at batch 64, one torch thread, bf16, loaded box
+    ("play_bc", 64): 0.17,  # measured 0.083 s at batch 32
+    ("play_bc", 256): 0.64,  # measured 0.635 s
+    ("play_bc", 512): 1.3,
+    ("play_bc", 2048): 16.0,
+    ("lmp", 64): 0.28,  # measured 0.14 s at batch 32
+    ("lmp", 128): 0.47,  # measured 0.471 s
+    ("lmp", 256): 0.92,  # docs/lmp.md
+    ("lmp", 2048): 32.0,  # docs/lmp.md, paper size
+}
+"""Measured (or, where marked in docs/pipeline.md, extrapolated) train step costs."""
+FRAMES_PER_HOUR = 30 * 3600
+
+
+def _hidden(overrides: list[str], key: str, default: int) -> int:
+    for flag in overrides:
+        if flag.startswith(f"--policy.{key}="):
+            return int(flag.split("=", 1)[1])
+    return default
+
+
+def train_step_s(policy: str, hidden: int, batch_size: int) -> float:
+    """Per-step cost: the measured size nearest ``hidden`` (log scale), scaled by width^2 and batch size."""
+    sizes = [h for p, h in TRAIN_STEP_S if p == policy]
+    nearest = min(sizes, key=lambda h: abs(math.log(h / hidden)))
+    return TRAIN_STEP_S[(policy, nearest)] * (hidden / nearest) ** 2 * batch_size / 64
+
+
+def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
+    """Expected seconds of one stage of ``group`` (see :mod:`lerobot_play.pipeline.stages`)."""
+    flags = dict(arg[2:].split("=", 1) for arg in command if arg.startswith("--") and "=" in arg)
+    if group == "record":
+        return 5.0 + cfg.human.minutes * 60 * 30 / RECORD_FRAMES_PER_S
+    if group in ("cloned", "random"):
+        rate = CLONE_FRAMES_PER_S if group == "cloned" else RANDOM_FRAMES_PER_S
+        return CLI_STARTUP_S + float(flags["hours"]) * FRAMES_PER_HOUR / rate
+    if group == "train_play_bc":
+        hidden = int(
+            flags.get("policy.rnn_hidden_size", _hidden(cfg.play_bc.overrides, "rnn_hidden_size", 256))
+        )
+        return CLI_STARTUP_S + cfg.play_bc.steps * train_step_s("play_bc", hidden, cfg.play_bc.batch_size)
+    if group == "train_lmp":
+        hidden = _hidden(cfg.lmp.overrides, "decoder_hidden_size", 256)
+        return CLI_STARTUP_S + cfg.lmp.steps * train_step_s("lmp", hidden, cfg.lmp.batch_size)
+    if group == "eval":
+        from lerobot_play.envs.playroom.tasks import TASK_NAMES
+
+        e = cfg.eval
+        tasks = len(TASK_NAMES) if e.task == "all" else len(e.task.split(","))
+        batches = -(-e.n_episodes // e.batch_size)
+        per_step = EVAL_STEP_S * max(1.0, e.batch_size / 2)
+        return CLI_STARTUP_S + tasks * batches * e.episode_length * per_step
+    if group == "merge":
+        return MERGE_S
+    return 1.0

@@ -1,0 +1,98 @@
+"""In-process stages: the very functions the stock CLIs call (merge, eval-report), analyses, the report."""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from lerobot_play.pipeline.runner import Runner
+    from lerobot_play.pipeline.stages import Stage
+
+log = logging.getLogger(__name__)
+
+
+def shard_roots(generation_output: Path) -> list[Path]:
+    """The per-worker shard datasets of a clone/random run (``DIR/shards/shard-*``), sorted.
+
+    The pipeline merges the shards, not ``DIR/dataset``: LeRobot 0.6.1's ``aggregate_metadata`` keeps the
+    sources' ``meta/episodes/file_index`` values while packing the episode metadata into fewer files, so
+    an already-merged dataset cannot be merged a second time (its episode files are not found).
+
+    Raises:
+        ValueError: when the run has no shards.
+    """
+    shards = sorted(p for p in (generation_output / "shards").glob("shard-*") if p.is_dir())
+    if not shards:
+        raise ValueError(f"{generation_output}: no shards/shard-* datasets; did the generation stage finish?")
+    return shards
+
+
+def merge(stage: Stage, runner: Runner) -> None:
+    """Human play + every shard of the generated play -> one dataset (``lerobot.datasets.merge_datasets``,
+    what ``lerobot-edit-dataset --operation.type=merge`` calls)."""
+    from lerobot.datasets import LeRobotDataset
+    from lerobot.datasets.dataset_tools import merge_datasets
+
+    human, generated = (runner.by_name[d].output for d in stage.deps)
+    roots = [human, *shard_roots(generated)]
+    runner.say(f"  merging {len(roots)} datasets into {stage.output}")
+    datasets = [
+        LeRobotDataset(f"local/part{i}", root=root, video_backend="pyav") for i, root in enumerate(roots)
+    ]
+    merge_datasets(datasets, output_repo_id=stage.params["repo_id"], output_dir=stage.output)
+
+
+def eval_report(stage: Stage, runner: Runner) -> None:
+    """``lerobot-play eval-report`` on the eval stage's ``eval_info.json``."""
+    from lerobot_play.eval_report import write_report
+
+    eval_dir = runner.by_name[stage.deps[0]].output
+    write_report(eval_dir / "eval_info.json")
+
+
+def coverage(stage: Stage, runner: Runner) -> None:
+    """The coverage analysis (same code as ``lerobot-play coverage``) over human + every generated run."""
+    from lerobot_play.scripts.coverage import coverage_report
+
+    roots = [runner.by_name["record"].output] + [runner.by_name[d].output / "dataset" for d in stage.deps[1:]]
+    coverage_report(roots, stage.output.with_suffix(".png"), stage.output)
+
+
+def analyses(stage: Stage, runner: Runner) -> None:
+    """Per-condition success from the eval JSON files, the success-vs-hours figure and the tables."""
+    from lerobot_play.pipeline.results import write_analyses
+
+    write_analyses(runner.conditions, runner.cfg, runner.out, stage.output)
+
+
+def report(stage: Stage, runner: Runner) -> None:
+    """``report.md`` from the analyses' JSON (itself read from the eval JSON files)."""
+    from lerobot_play.pipeline.report import write_report
+
+    write_report(runner, stage.output)
+
+
+EXECUTORS = {
+    "merge": merge,
+    "eval_report": eval_report,
+    "coverage": coverage,
+    "analyses": analyses,
+    "report": report,
+}
+
+
+def run_in_process(stage: Stage, runner: Runner) -> None:
+    """Run an in-process stage by its ``kind``.
+
+    Raises:
+        ValueError: for an unknown kind.
+    """
+    if stage.kind not in EXECUTORS:
+        raise ValueError(
+            f"stage {stage.name!r}: unknown kind {stage.kind!r}; expected one of {sorted(EXECUTORS)}"
+        )
+    EXECUTORS[stage.kind](stage, runner)
+    log.debug("stage %s wrote %s", stage.name, json.dumps(str(stage.output)))

@@ -1,0 +1,173 @@
+"""``report.md`` of a pipeline run: config, data sizes, seeds, hardware, commands, results, paper numbers.
+
+The success numbers are read from ``analyses/success.json``, which :mod:`lerobot_play.pipeline.results`
+computed from the eval JSON files of the same run.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import shlex
+from importlib import metadata
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from lerobot_play.pipeline.state import read_state
+
+if TYPE_CHECKING:
+    from lerobot_play.pipeline.runner import Runner
+
+
+def hardware() -> dict:
+    """CPU model, cores, GPU (if torch sees one) and the library versions."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    versions = {}
+    for dist in ("lerobot", "torch", "mujoco", "gymnasium", "lerobot_policy_play"):
+        try:
+            versions[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            versions[dist] = "not installed"
+    import torch
+
+    gpu = torch.cuda.get_device_name(0) if torch.cuda.is_available() else "none (CPU only)"
+    return {"cpu": cpu, "cores": os.cpu_count(), "gpu": gpu, "python": platform.python_version(), **versions}
+
+
+def dataset_summary(root: Path) -> dict:
+    """Episodes, frames and minutes per ``source`` of a play dataset (read through its Arrow table)."""
+    import numpy as np
+
+    from lerobot_play.datasets import features as F
+    from lerobot_play.rollout.columns import read_columns
+
+    info = json.loads((root / "meta" / "info.json").read_text())
+    cols = read_columns(root, (F.SOURCE_KEY, "episode_index"))
+    out = {}
+    for source in dict.fromkeys(cols[F.SOURCE_KEY].astype(str).tolist()):
+        mask = cols[F.SOURCE_KEY].astype(str) == source
+        frames = int(mask.sum())
+        episodes = int(np.unique(cols["episode_index"][mask]).size)
+        out[source] = {"episodes": episodes, "frames": frames, "minutes": round(frames / info["fps"] / 60, 2)}
+    return out
+
+
+def _success_tables(success: dict) -> list[str]:
+    conds = success["conditions"]
+    lines = [
+        "| condition | added | hours added | seeds | 18-task success % (mean +- std) | per seed |",
+        "|---|---|---:|---:|---:|---|",
+    ]
+    for c in conds:
+        per_seed = ", ".join(f"{s}: {m['success']:.1f}" for s, m in c["seeds"].items())
+        lines.append(
+            f"| {c['name']} | {c['added'] or '-'} | {c['hours']:g} | {len(c['seeds'])} | "
+            f"{c['mean']:.1f} +- {c['std']:.1f} | {per_seed} |"
+        )
+    lines += ["", "Per task (success %, mean over seeds):", ""]
+    tasks = list(conds[0]["per_task"])
+    lines.append("| task | " + " | ".join(c["name"] for c in conds) + " |")
+    lines.append("|---|" + "---:|" * len(conds))
+    for task in tasks:
+        lines.append(f"| {task} | " + " | ".join(f"{c['per_task'][task]:.0f}" for c in conds) + " |")
+    return lines
+
+
+def _paper_lines(success: dict, coverage: list[dict]) -> list[str]:
+    paper = success["paper"]
+    by_added = {}
+    for c in success["conditions"]:
+        if not c["variant"]:
+            by_added.setdefault(c["added"], []).append(c)
+    human = by_added[None][0]
+    lines = [
+        "| | paper (32 min human, 10 h cloned, 2x2048 Play-BC, paper-size LMP) | this run |",
+        "|---|---|---|",
+        f"| human only | {paper['human_only']} +- {paper['human_only_std']} % | {human['mean']:.1f} +- "
+        f"{human['std']:.1f} % |",
+    ]
+    for c in by_added.get("cloned", []):
+        lines.append(
+            f"| + cloned ({c['hours']:g} h here) | {paper['human_plus_10h_cloned']} +- "
+            f"{paper['human_plus_10h_cloned_std']} % (+10 h) | {c['mean']:.1f} +- {c['std']:.1f} % |"
+        )
+    for c in by_added.get("random", []):
+        lines.append(
+            f"| + random ({c['hours']:g} h) | lowers success | {c['mean']:.1f} +- {c['std']:.1f} % |"
+        )
+    lines += ["", "Coverage (paper: human play adds cells 10-16x faster per hour than cloned play):", ""]
+    lines += [
+        f"- {c['source']}: {c['new_cells']} new cells, {c['new_cells_per_hour']:.0f} per hour"
+        for c in coverage
+    ]
+    return lines
+
+
+def _variant_lines(success: dict, coverage: list[dict]) -> list[str]:
+    variants = [c for c in success["conditions"] if c["variant"]]
+    if not variants:
+        return [
+            "Play-BC capacity and clone episode length sweeps: off in this config "
+            "(`--play_bc.capacities`, `--play.extra_episode_seconds`)."
+        ]
+    rates = {c["source"]: c["new_cells_per_hour"] for c in coverage}
+    lines = [
+        "| variant | condition | 18-task success % | new cells / hour of its cloned play |",
+        "|---|---|---:|---:|",
+    ]
+    for c in variants:
+        rate = next((v for k, v in rates.items() if c["generator"] in k), float("nan"))
+        lines.append(f"| {c['variant']} | {c['name']} | {c['mean']:.1f} +- {c['std']:.1f} | {rate:.0f} |")
+    lines.append(f"\nPaper, Play-BC capacity vs success %: {success['paper']['capacity']}.")
+    return lines
+
+
+def write_report(runner: Runner, output: Path) -> None:
+    """Write ``report.md`` for the run of ``runner``."""
+    from lerobot_play.scripts.coverage import format_table
+
+    cfg, out = runner.cfg, runner.out
+    success = json.loads((out / "analyses" / "success.json").read_text())
+    coverage = json.loads((out / "analyses" / "coverage.json").read_text())
+    hw = hardware()
+    lines = [f"# lerobot-play pipeline report: `{cfg.name}`", "", cfg.description, ""]
+    lines += ["## Config", "", "```json", json.dumps(_config_json(out), indent=1), "```", ""]
+    lines += ["## Hardware", ""] + [f"- {k}: {v}" for k, v in hw.items()] + [""]
+    lines += ["## Data", "", "| dataset | source | episodes | frames | minutes |", "|---|---|---:|---:|---:|"]
+    for stage in runner.stages:
+        if stage.group in ("record", "cloned", "random"):
+            root = stage.output if stage.group == "record" else stage.output / "dataset"
+            for source, s in dataset_summary(root).items():
+                lines.append(
+                    f"| {stage.name} (`{root}`) | {source} | {s['episodes']} | {s['frames']} | {s['minutes']} |"
+                )
+    lines += [
+        "",
+        f"LMP seeds: {success['seeds']}. Eval: `{cfg.eval.task}` tasks, {cfg.eval.n_episodes} episodes per "
+        f"task, {cfg.eval.episode_length} steps (held-out suite instances).",
+        "",
+    ]
+    lines += ["## 18-task success (read from the eval JSON files)", ""] + _success_tables(success)
+    lines += ["", f"![success vs hours](analyses/{success['figure']})", ""]
+    lines += ["## Paper vs this run", ""] + _paper_lines(success, coverage) + [""]
+    lines += ["## Coverage", "", format_table(coverage), "![coverage](analyses/coverage.png)", ""]
+    lines += ["## Capacity / episode length", ""] + _variant_lines(success, coverage) + [""]
+    lines += ["## Stages and commands", "", "| stage | seconds | command |", "|---|---:|---|"]
+    for stage in runner.stages:
+        state = read_state(stage.output) or {}
+        seconds = f"{state['seconds']:.0f}" if "seconds" in state else "(this stage)"
+        lines.append(f"| {stage.name} | {seconds} | `{shlex.join(stage.command)}` |")
+    output.write_text("\n".join(lines) + "\n")
+
+
+def _config_json(out: Path) -> dict:
+    path = out / "pipeline_config.json"
+    return json.loads(path.read_text()) if path.is_file() else {}

@@ -1,0 +1,303 @@
+"""The stage graph of Algorithm 1 for one :class:`PipelineConfig`: names, commands, outputs, inputs.
+
+Results folder layout (``OUT`` = ``--output_dir``)::
+
+    OUT/data/human/                         lerobot-play record
+    OUT/models/play_bc[_LxW]/               lerobot-train --policy.type=play_bc
+    OUT/data/cloned_<hours>h_<sec>s[_LxW]/  lerobot-play clone (shards/ + dataset/)
+    OUT/data/random_<hours>h_<sec>s/        lerobot-play random
+    OUT/data/merged/<condition>/            LeRobot merge_datasets (human + generated shards)
+    OUT/models/lmp/<condition>/seed<k>/     lerobot-train --policy.type=lmp
+    OUT/eval/<condition>/seed<k>/           lerobot-eval (eval_info.json) + eval-report (md, png)
+    OUT/analyses/                           coverage, success-vs-hours, capacity / episode length tables
+    OUT/report.md
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lerobot_play.pipeline.config import PipelineConfig, resolve_config_file
+from lerobot_play.pipeline.state import fingerprint
+
+BIN = Path(sys.executable).parent
+"""The venv's console scripts (``lerobot-train``, ``lerobot-play``, ...) sit next to its python."""
+OUT_TOKEN = "$OUT"
+"""The results folder in fingerprinted parameters (a moved folder keeps its fingerprints)."""
+HUMAN_REPO_ID = "local/human_play"
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One LMP training set.
+
+    Attributes:
+        name: label in the report (``human``, ``human+cloned 0.5h``, ...).
+        slug: folder name.
+        added: ``cloned``, ``random`` or None (human only).
+        hours: hours of added play (0 for human only).
+        variant: ``""`` for the main Play-BC / episode length, else e.g. ``pbc 2x512`` or ``episode 60s``.
+        data_stage: the stage whose dataset LMP trains on (``record`` or a merge stage).
+        generator: the clone/random stage (None for human only).
+    """
+
+    name: str
+    slug: str
+    added: str | None
+    hours: float
+    variant: str
+    data_stage: str
+    generator: str | None
+
+
+@dataclass
+class Stage:
+    """One step of the pipeline.
+
+    Attributes:
+        name: unique stage name (also its state-file key).
+        kind: executor (``command``, ``merge``, ``eval_report``, ``analyses``, ``report``).
+        output: the stage's output path; its state file sits next to it.
+        deps: names of the stages whose outputs it reads.
+        command: the command it runs (or, for in-process stages, the equivalent shell command).
+        resume_command: the command that continues an interrupted run (None: redo from scratch).
+        params: what the stage's output depends on besides its inputs (hashed into the fingerprint).
+        group: progress/ETA family (``record``, ``train_play_bc``, ``clone``, ...).
+        fingerprint: set by :func:`build_stages` from ``params`` and the deps' fingerprints.
+    """
+
+    name: str
+    kind: str
+    output: Path
+    deps: list[str]
+    command: list[str]
+    group: str
+    resume_command: list[str] | None = None
+    params: dict = field(default_factory=dict)
+    fingerprint: str = ""
+
+
+def _fmt_hours(hours: float) -> str:
+    return f"{hours:g}h"
+
+
+def _portable(value: object, out: Path) -> object:
+    """``value`` with the results folder replaced by ``$OUT`` (lists/dicts recursively)."""
+    if isinstance(value, str):
+        return value.replace(str(out), OUT_TOKEN)
+    if isinstance(value, list):
+        return [_portable(v, out) for v in value]
+    if isinstance(value, dict):
+        return {k: _portable(v, out) for k, v in value.items()}
+    return value
+
+
+def _train_command(
+    train_cfg, dataset_root: Path, output: Path, seed: int, extra: list[str], repo_id: str, device: str
+) -> list[str]:
+    return [
+        str(BIN / "lerobot-train"),
+        f"--config_path={resolve_config_file(train_cfg.config_path)}",
+        f"--dataset.repo_id={repo_id}",
+        f"--dataset.root={dataset_root}",
+        "--dataset.video_backend=pyav",
+        f"--output_dir={output}",
+        f"--steps={train_cfg.steps}",
+        f"--batch_size={train_cfg.batch_size}",
+        f"--save_freq={train_cfg.steps}",
+        f"--log_freq={max(1, min(100, train_cfg.steps // 4))}",
+        f"--seed={seed}",
+        f"--policy.device={device}",
+        "--policy.push_to_hub=false",
+        "--wandb.enable=false",
+        *train_cfg.overrides,
+        *extra,
+    ]
+
+
+def _train_resume(output: Path) -> list[str]:
+    config = output / "checkpoints" / "last" / "pretrained_model" / "train_config.json"
+    return [str(BIN / "lerobot-train"), f"--config_path={config}", "--resume=true"]
+
+
+def checkpoint_dir(train_output: Path) -> Path:
+    """The ``pretrained_model`` folder of a finished ``lerobot-train`` output dir."""
+    return train_output / "checkpoints" / "last" / "pretrained_model"
+
+
+class _Builder:
+    def __init__(self, cfg: PipelineConfig, out: Path):
+        self.cfg, self.out = cfg, out
+        self.stages: dict[str, Stage] = {}
+        self.conditions: list[Condition] = []
+
+    def add(self, stage: Stage) -> Stage:
+        if stage.name in self.stages:
+            raise ValueError(f"duplicate stage name {stage.name!r}")
+        self.stages[stage.name] = stage
+        return stage
+
+    def record(self) -> Stage:
+        h = self.cfg.human
+        output = self.out / "data" / "human"
+        cmd = [str(BIN / "lerobot-play"), "record", f"--output_dir={output}", f"--minutes={h.minutes}"]
+        cmd += [f"--seed={h.seed}", f"--episode_seconds={h.episode_seconds}", f"--repo_id={HUMAN_REPO_ID}"]
+        return self.add(Stage("record", "command", output, [], cmd, "record"))
+
+    def play_bc(self, capacity: str) -> Stage:
+        suffix = f"_{capacity}" if capacity else ""
+        output = self.out / "models" / f"play_bc{suffix}"
+        extra = []
+        if capacity:
+            layers, width = capacity.split("x")
+            extra = [f"--policy.rnn_num_layers={layers}", f"--policy.rnn_hidden_size={width}"]
+        human = self.stages["record"].output
+        cmd = _train_command(
+            self.cfg.play_bc, human, output, self.cfg.human.seed, extra, HUMAN_REPO_ID, self.cfg.device
+        )
+        stage = Stage(f"train_play_bc{suffix}", "command", output, ["record"], cmd, "train_play_bc")
+        stage.resume_command = _train_resume(output)
+        return self.add(stage)
+
+    def generate(self, source: str, hours: float, seconds: float, pbc: Stage | None, tag: str) -> Stage:
+        p = self.cfg.play
+        name = f"{source}_{_fmt_hours(hours)}_{seconds:g}s{tag}"
+        output = self.out / "data" / name
+        human = self.stages["record"].output
+        cmd = [str(BIN / "lerobot-play"), "clone" if source == "cloned" else "random"]
+        if pbc is not None:
+            cmd += [f"--policy.path={checkpoint_dir(pbc.output)}", f"--initial_states={human}"]
+        else:
+            cmd += [f"--reference={human}"]
+        cmd += [f"--output_dir={output}", f"--hours={hours}", f"--episode_seconds={seconds}"]
+        cmd += [f"--seed={p.seed}", f"--num_envs={p.num_envs}", f"--num_workers={p.num_workers}"]
+        deps = ["record"] + ([pbc.name] if pbc is not None else [])
+        stage = Stage(name, "command", output, deps, cmd, source, resume_command=[*cmd, "--resume=true"])
+        return self.add(stage)
+
+    def condition(self, gen: Stage | None, source: str | None, hours: float, variant: str) -> Condition:
+        if gen is None:
+            cond = Condition("human", "human", None, 0.0, "", "record", None)
+        else:
+            label = f"human+{source} {_fmt_hours(hours)}" + (f" [{variant}]" if variant else "")
+            slug = f"human_{gen.name}"
+            merged = self.out / "data" / "merged" / slug
+            roots = [str(self.stages["record"].output), str(gen.output / "shards" / "shard-*")]
+            cmd = [
+                str(BIN / "lerobot-edit-dataset"),
+                f"--new_repo_id=local/{slug}",
+                f"--new_root={merged}",
+                "--operation.type=merge",
+                f"--operation.repo_ids=['{HUMAN_REPO_ID}', 'local/{gen.name}']",
+                f"--operation.roots={roots}",
+            ]
+            stage = self.add(Stage(f"merge_{slug}", "merge", merged, ["record", gen.name], cmd, "merge"))
+            stage.params = {"repo_id": f"local/{slug}"}
+            cond = Condition(label, slug, source, hours, variant, stage.name, gen.name)
+        self.conditions.append(cond)
+        return cond
+
+    def lmp_and_eval(self, cond: Condition) -> None:
+        data = self.stages[cond.data_stage].output
+        e = self.cfg.eval
+        for seed in self.cfg.lmp.seeds:
+            model = self.out / "models" / "lmp" / cond.slug / f"seed{seed}"
+            cmd = _train_command(self.cfg.lmp, data, model, seed, [], f"local/{cond.slug}", self.cfg.device)
+            train = self.add(
+                Stage(
+                    f"train_lmp_{cond.slug}_seed{seed}", "command", model, [cond.data_stage], cmd, "train_lmp"
+                )
+            )
+            train.resume_command = _train_resume(model)
+            eval_dir = self.out / "eval" / cond.slug / f"seed{seed}"
+            cmd = [
+                sys.executable,
+                "-m",
+                "lerobot_play.pipeline.eval_cli",
+                f"--render_episodes={e.render_episodes}",
+                f"--policy.path={checkpoint_dir(model)}",
+                "--env.type=playroom",
+                f"--env.task={e.task}",
+                f"--env.episode_length={e.episode_length}",
+                f"--eval.n_episodes={e.n_episodes}",
+                f"--eval.batch_size={e.batch_size}",
+                "--eval.use_async_envs=false",
+                f"--policy.device={self.cfg.device}",
+                f"--seed={e.seed}",
+                f"--output_dir={eval_dir}",
+            ]
+            self.add(Stage(f"eval_{cond.slug}_seed{seed}", "command", eval_dir, [train.name], cmd, "eval"))
+            report_cmd = [
+                str(BIN / "lerobot-play"),
+                "eval-report",
+                f"--eval_info={eval_dir / 'eval_info.json'}",
+            ]
+            self.add(
+                Stage(
+                    f"eval_report_{cond.slug}_seed{seed}",
+                    "eval_report",
+                    eval_dir / "eval_report.md",
+                    [f"eval_{cond.slug}_seed{seed}"],
+                    report_cmd,
+                    "eval_report",
+                )
+            )
+
+
+def build_stages(cfg: PipelineConfig, out: Path) -> tuple[list[Stage], list[Condition]]:
+    """Every stage of ``cfg`` in a valid run order, with fingerprints, and the LMP training conditions.
+
+    Raises:
+        ValueError: for a config that names a missing file or a duplicate stage.
+    """
+    out = Path(out).resolve()
+    b = _Builder(cfg, out)
+    b.record()
+    main_pbc = b.play_bc("")
+    b.lmp_and_eval(b.condition(None, None, 0.0, ""))
+    p = cfg.play
+    largest = max(p.hours)
+    for hours in sorted(p.hours):
+        b.lmp_and_eval(
+            b.condition(b.generate("cloned", hours, p.episode_seconds, main_pbc, ""), "cloned", hours, "")
+        )
+    if p.random:
+        for hours in sorted(p.hours):
+            gen = b.generate("random", hours, p.episode_seconds, None, "")
+            b.lmp_and_eval(b.condition(gen, "random", hours, ""))
+    for cap in cfg.play_bc.capacities:
+        gen = b.generate("cloned", largest, p.episode_seconds, b.play_bc(cap), f"_pbc{cap}")
+        b.lmp_and_eval(b.condition(gen, "cloned", largest, f"pbc {cap}"))
+    for seconds in p.extra_episode_seconds:
+        gen = b.generate("cloned", largest, seconds, main_pbc, "")
+        b.lmp_and_eval(b.condition(gen, "cloned", largest, f"episode {seconds:g}s"))
+    analyses = out / "analyses"
+    evals = [s.name for s in b.stages.values() if s.group == "eval_report"]
+    gens = [s.name for s in b.stages.values() if s.group in ("cloned", "random")]
+    coverage_cmd = [str(BIN / "lerobot-play"), "coverage", str(b.stages["record"].output)]
+    coverage_cmd += [str(b.stages[g].output / "dataset") for g in gens] + [
+        f"--output={analyses / 'coverage.png'}"
+    ]
+    b.add(
+        Stage("coverage", "coverage", analyses / "coverage.json", ["record", *gens], coverage_cmd, "analyses")
+    )
+    analyses_cmd = [str(BIN / "lerobot-play"), "pipeline", f"--output_dir={out}", "(analyses stage)"]
+    b.add(Stage("analyses", "analyses", analyses / "success.json", evals, analyses_cmd, "analyses"))
+    report_cmd = [str(BIN / "lerobot-play"), "pipeline", f"--output_dir={out}", "(report stage)"]
+    b.add(Stage("report", "report", out / "report.md", ["analyses", "coverage"], report_cmd, "report"))
+    stages = list(b.stages.values())
+    _fingerprint_all(stages, out)
+    return stages, b.conditions
+
+
+def _fingerprint_all(stages: list[Stage], out: Path) -> None:
+    done: dict[str, str] = {}
+    for stage in stages:  # run order: deps always come first
+        missing = [d for d in stage.deps if d not in done]
+        if missing:
+            raise ValueError(f"stage {stage.name!r} depends on {missing}, which come later or do not exist")
+        params = {"command": _portable(stage.command, out), **_portable(stage.params, out)}
+        stage.fingerprint = fingerprint(params, [done[d] for d in stage.deps])
+        done[stage.name] = stage.fingerprint
