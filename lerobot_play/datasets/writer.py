@@ -33,6 +33,7 @@ import contextlib
 import fcntl
 import logging
 import shutil
+import signal
 import threading
 from collections.abc import Iterator
 from pathlib import Path
@@ -142,6 +143,7 @@ class PlayDatasetWriter:
         self._lock_file = self._acquire_lock()
         self._episode: dict | None = None
         self._dataset = None
+        self._published = (0, 0)
         try:
             self._open(resume)
         except BaseException:
@@ -180,6 +182,7 @@ class PlayDatasetWriter:
                 )
             else:
                 self._resume_live()
+                self._published = (self._dataset.meta.total_episodes, self._dataset.meta.total_frames)
                 return
         self._create_live()
 
@@ -227,13 +230,13 @@ class PlayDatasetWriter:
     # ------------------------------------------------------------------ writing
     @property
     def num_episodes(self) -> int:
-        """Episodes committed so far (including those of a resumed dataset)."""
-        return self._dataset.meta.total_episodes
+        """Episodes published at ``root`` so far (including those of a resumed dataset)."""
+        return self._published[0]
 
     @property
     def num_frames(self) -> int:
-        """Frames committed so far."""
-        return self._dataset.meta.total_frames
+        """Frames published at ``root`` so far."""
+        return self._published[1]
 
     @property
     def pending_frames(self) -> int:
@@ -295,17 +298,19 @@ class PlayDatasetWriter:
         """
         if not self.pending_frames:
             raise RuntimeError("save_episode() with no frames; call start_episode() and add_frame() first")
-        with _sealed_save(self._dataset):
-            self._dataset.save_episode()
-        self._dataset.writer.close_writer()  # data shard footer
-        self._dataset.meta._close_writer()  # episodes-metadata shard footer (no public API for it)
-        self._episode = None
-        self._publish()
+        with _deferred_sigint():  # Ctrl-C during a commit takes effect right after it
+            with _sealed_save(self._dataset):
+                self._dataset.save_episode()
+            self._dataset.writer.close_writer()  # data shard footer
+            self._dataset.meta._close_writer()  # episodes-metadata shard footer (no public API for it)
+            self._episode = None
+            self._publish()
         return self.num_episodes
 
     def _publish(self) -> None:
         snapshot_tree(self._live, self._next, _PUBLISHED_PARTS, _IMMUTABLE_PREFIXES)
         swap_into_place(self._next, self.root)
+        self._published = (self._dataset.meta.total_episodes, self._dataset.meta.total_frames)
 
     def close(self) -> None:
         """Discard an unfinished episode, release the live copy and the lock. ``root`` stays as committed."""
@@ -315,6 +320,7 @@ class PlayDatasetWriter:
                 self._dataset.finalize()
             self._dataset = None
             shutil.rmtree(self._live, ignore_errors=True)
+            shutil.rmtree(self._next, ignore_errors=True)  # an interrupted publish
         self._release_lock()
 
     def __enter__(self) -> PlayDatasetWriter:
@@ -322,6 +328,22 @@ class PlayDatasetWriter:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+@contextlib.contextmanager
+def _deferred_sigint() -> Iterator[None]:
+    """Hold back SIGINT (Ctrl-C) for the duration of the block, then deliver it (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if received and callable(previous):
+        previous(signal.SIGINT, None)
 
 
 def _vector(value, dim: int, field: str) -> np.ndarray:

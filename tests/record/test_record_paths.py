@@ -124,3 +124,30 @@ def test_record_with_a_camera_writes_decodable_video(tmp_path):
     assert key in ds.meta.video_keys
     frame = ds[len(ds) // 2][key]
     assert tuple(frame.shape) == (3, 64, 64) and float(frame.std()) > 0.01  # a real rendered image
+
+
+def test_ctrl_c_keeps_every_completed_episode(tmp_path):
+    import signal
+    import time
+
+    root = tmp_path / "play"
+    cmd = [
+        sys.executable,
+        "-m",
+        "lerobot_play.cli",
+        "record",
+        f"--output_dir={root}",
+        "--minutes=30",
+        "--episode_seconds=1",
+    ]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    deadline = time.monotonic() + 120
+    while not (root / "meta" / "info.json").exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 0 and "interrupted" in out, out
+    kept = int(out.split("dropped; ")[1].split()[0])
+    assert kept >= 1 and _load(root).num_episodes == kept  # what it reports is exactly what is on disk
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".play.lock", "play"]  # no live/next left over
