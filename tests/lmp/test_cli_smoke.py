@@ -83,9 +83,9 @@ def _eval_report_checks(eval_dir: Path, capsys=None) -> None:
     if capsys is None:
         stdout = _run([str(BIN / "lerobot-play"), "eval-report", *args]).stdout
     else:
-        from lerobot_play.scripts.eval_report import main
+        from lerobot_play.cli import main
 
-        main(args)
+        main(["eval-report", *args])  # the dispatcher, in-process
         stdout = capsys.readouterr().out
     report = (eval_dir / "eval_report.md").read_text()
     for name in EVAL_TASKS:
@@ -151,7 +151,7 @@ def test_stock_eval_loop_with_goal_instances_then_eval_report(trained_lmp, tmp_p
     eval_dir = tmp_path / "eval"
     eval_dir.mkdir()
     (eval_dir / "eval_info.json").write_text(json.dumps(info, indent=2))  # as lerobot-eval writes it
-    _eval_report_checks(eval_dir, capsys)
+    _eval_report_checks(eval_dir)  # the lerobot-play CLI itself
 
 
 def _suite_ready() -> bool:
@@ -161,7 +161,7 @@ def _suite_ready() -> bool:
     return bool(PlayroomEnvConfig(task=",".join(EVAL_TASKS)).include_goal)
 
 
-def test_lerobot_eval_cli_two_tasks_then_eval_report(trained_lmp, tmp_path):
+def test_lerobot_eval_cli_two_tasks_then_eval_report(trained_lmp, tmp_path, capsys):
     from lerobot_play.envs.playroom.config import PlayroomEnvConfig
 
     if not PlayroomEnvConfig.suite_available():
@@ -185,37 +185,18 @@ def test_lerobot_eval_cli_two_tasks_then_eval_report(trained_lmp, tmp_path):
     )
     info = json.loads((eval_dir / "eval_info.json").read_text())
     assert info["overall"]["n_episodes"] == len(EVAL_TASKS)
-    _eval_report_checks(eval_dir)
+    _eval_report_checks(eval_dir, capsys)
 
 
-def test_lerobot_train_gcbc_from_its_config_file(goal_dataset_root, tmp_path):
-    """GCBC through stock lerobot-train, from configs/train_gcbc_cpu.json with tiny overrides."""
-    from lerobot_play.policies.gcbc.modeling_gcbc import GCBCPolicy
+@pytest.mark.parametrize("name", ["train_lmp_cpu", "train_lmp_paper", "train_gcbc_cpu", "train_gcbc_paper"])
+def test_config_files_parse_into_lerobot_train_configs(name):
+    """Each configs/ file parses as stock lerobot-train parses --config_path (GCBC's CLI path is LMP's)."""
+    import draccus
+    from lerobot.configs.train import TrainPipelineConfig
 
-    config_file = Path(__file__).resolve().parents[2] / "configs" / "train_gcbc_cpu.json"
-    out_dir = tmp_path / "out"
-    _run(
-        [
-            str(BIN / "lerobot-train"),
-            f"--config_path={config_file}",
-            "--dataset.repo_id=local/lmp_test",
-            f"--dataset.root={goal_dataset_root}",
-            "--dataset.video_backend=pyav",
-            "--policy.decoder_hidden_size=16",
-            "--policy.num_mixture_components=2",
-            "--policy.window_min_length=8",
-            "--policy.window_max_length=16",
-            "--policy.dtype=float32",
-            "--steps=2",
-            "--batch_size=4",
-            "--save_freq=2",
-            "--log_freq=1",
-            f"--output_dir={out_dir}",
-        ]
-    )
-    checkpoint = out_dir / "checkpoints" / "last" / "pretrained_model"
-    config = json.loads((checkpoint / "config.json").read_text())
-    assert (
-        config["type"] == "gcbc" and config["drop_n_last_frames"] == 7 and config["decoder_num_layers"] == 2
-    )
-    assert GCBCPolicy.from_pretrained(checkpoint).config.goal_space == "full"
+    path = Path(__file__).resolve().parents[2] / "configs" / f"{name}.json"
+    cfg = draccus.parse(TrainPipelineConfig, config_path=str(path), args=["--dataset.repo_id=local/x"])
+    policy_type = name.split("_")[1]
+    assert cfg.policy.type == policy_type and cfg.batch_size == 64 and cfg.policy.push_to_hub is False
+    assert cfg.policy.decoder_hidden_size == (256 if name.endswith("cpu") else 2048)
+    assert cfg.policy.drop_n_last_frames == cfg.policy.window_min_length - 1
