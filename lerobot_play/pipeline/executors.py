@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import json
 import logging
+import shlex
 from pathlib import Path
 from typing import TYPE_CHECKING
+
+from lerobot_play.pipeline.state import mark_started
 
 if TYPE_CHECKING:
     from lerobot_play.pipeline.runner import Runner
@@ -30,6 +33,19 @@ def shard_roots(generation_output: Path) -> list[Path]:
     return shards
 
 
+def merge_command(stage: Stage, roots: list[Path]) -> list[str]:
+    """The ``lerobot-edit-dataset`` merge command equivalent to the merge stage over ``roots``."""
+    repo_ids = [f"local/part{i}" for i in range(len(roots))]
+    return [
+        stage.command[0],
+        f"--new_repo_id={stage.params['repo_id']}",
+        f"--new_root={stage.output}",
+        "--operation.type=merge",
+        f"--operation.repo_ids={repo_ids}",
+        f"--operation.roots={[str(r) for r in roots]}",
+    ]
+
+
 def merge(stage: Stage, runner: Runner) -> None:
     """Human play + every shard of the generated play -> one dataset (``lerobot.datasets.merge_datasets``,
     what ``lerobot-edit-dataset --operation.type=merge`` calls)."""
@@ -38,7 +54,9 @@ def merge(stage: Stage, runner: Runner) -> None:
 
     human, generated = (runner.by_name[d].output for d in stage.deps)
     roots = [human, *shard_roots(generated)]
-    runner.say(f"  merging {len(roots)} datasets into {stage.output}")
+    exact = merge_command(stage, roots)
+    runner.say(f"  merging {len(roots)} datasets into {stage.output}; by hand:\n  $ {shlex.join(exact)}")
+    mark_started(stage.output, stage.fingerprint, {"command": exact, "deps": stage.deps})
     datasets = [
         LeRobotDataset(f"local/part{i}", root=root, video_backend="pyav") for i, root in enumerate(roots)
     ]

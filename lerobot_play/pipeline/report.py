@@ -164,7 +164,13 @@ def write_report(runner: Runner, output: Path) -> None:
     for stage in runner.stages:
         state = read_state(stage.output) or {}
         seconds = f"{state['seconds']:.0f}" if "seconds" in state else "(this stage)"
-        lines.append(f"| {stage.name} | {seconds} | `{shlex.join(stage.command)}` |")
+        command = state.get("command") or stage.command  # merges record their exact shard list
+        shown = (
+            shlex.join(command)
+            if stage.kind in ("command", "merge", "eval_report", "coverage")
+            else "(in-process)"
+        )
+        lines.append(f"| {stage.name} | {seconds} | `{shown}` |")
     output.write_text("\n".join(lines) + "\n")
 
 

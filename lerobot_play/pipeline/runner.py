@@ -107,6 +107,16 @@ class Runner:
         self.finished: list[str] = []
         self.actual: dict[str, float] = {}
         self.start = time.monotonic()
+        self.decisions: dict[str, Decision] = {}
+        self.priority = self._critical_path()
+
+    def _critical_path(self) -> dict[str, float]:
+        """Estimated seconds from each stage's start to the end of its longest chain of dependents."""
+        longest: dict[str, float] = {}
+        for stage in reversed(self.stages):
+            after = [longest[s.name] for s in self.stages if stage.name in s.deps]
+            longest[stage.name] = self.estimates[stage.name] + max(after, default=0.0)
+        return longest
 
     def eta_s(self) -> float:
         """Remaining estimated time, rescaled by the measured/estimated ratio of the stages run so far."""
@@ -144,7 +154,7 @@ class Runner:
         Raises:
             StageError: when a stage fails (stages already running finish first; nothing else starts).
         """
-        decisions = plan_decisions(self.stages, self.out, self.cfg.force)
+        decisions = self.decisions = plan_decisions(self.stages, self.out, self.cfg.force)
         for stage in self.stages:
             if decisions[stage.name] is Decision.SKIP:
                 self.finished.append(stage.name)

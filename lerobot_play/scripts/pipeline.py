@@ -11,6 +11,8 @@ an interrupted run resumes. ``--dry_run=true`` prints the plan with expected tim
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import sys
 from pathlib import Path
 
@@ -56,7 +58,7 @@ def run(cfg, say=print):
     stages, conditions = build_stages(cfg, out)
     runner = Runner(cfg, out, stages, conditions, say=say)
     out.mkdir(parents=True, exist_ok=True)
-    draccus.dump(cfg, open(out / "pipeline_config.json", "w"), indent=1)  # noqa: SIM115 - draccus closes nothing
+    (out / "pipeline_config.json").write_text(json.dumps(dataclasses.asdict(cfg), indent=1))
     script = [
         "#!/usr/bin/env bash",
         "# every stage of this pipeline run, in order (the pipeline skips complete ones)",
@@ -80,8 +82,11 @@ def run(cfg, say=print):
 
 def main(argv: list[str]) -> None:
     """Parse the flags and run the pipeline; errors are one line naming the stage or field."""
+    import logging
+
     from lerobot_play.pipeline.runner import StageError
 
+    logging.getLogger("lerobot.utils.import_utils").setLevel(logging.ERROR)  # torchcodec/FFmpeg noise
     try:
         cfg = parse(argv)
     except ValueError as err:
