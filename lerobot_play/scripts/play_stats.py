@@ -187,7 +187,8 @@ def play_stats(plays: list[SourcePlay]) -> tuple[list[SourceStats], list[dict]]:
 
 def format_tables(stats: list[SourceStats], curves: list[dict]) -> str:
     """Markdown: task x source events per minute (counts), tasks seen, and coverage."""
-    from lerobot_play.envs.playroom.tasks import TASK_NAMES
+    from lerobot_play.datasets.labeling import WINDOW_STEPS
+    from lerobot_play.envs.playroom.tasks import PREDICATE_VERSION, TASK_NAMES
 
     head = "| task | " + " | ".join(f"{s.label} /min (n)" for s in stats) + " |"
     lines = [head, "|---|" + "---:|" * len(stats)]
@@ -206,6 +207,7 @@ def format_tables(stats: list[SourceStats], curves: list[dict]) -> str:
         + " | ".join(f"{s.minutes:.1f} ({s.episodes})" for s in stats)
         + " |"
     )
+    lines += ["", f"Task predicates: {PREDICATE_VERSION}; hindsight windows of {WINDOW_STEPS} steps."]
     lines += ["", f"Coverage (11 env dims x 10 bins, edges from {stats[0].label}'s min/max):", ""]
     lines += [
         "| source | minutes | cells on its own | cumulative cells | new cells on top of "
@@ -248,5 +250,11 @@ def main(argv: list[str]) -> None:
     if cfg.markdown:
         Path(cfg.markdown).write_text(text)
     if cfg.json:
-        report = {"sources": [s.to_dict() for s in stats], "coverage": curves}
+        from lerobot_play.envs.playroom.tasks import PREDICATE_VERSION
+
+        report = {
+            "predicates": PREDICATE_VERSION,
+            "sources": [s.to_dict() for s in stats],
+            "coverage": curves,
+        }
         Path(cfg.json).write_text(json.dumps(report, indent=1))
