@@ -7,7 +7,11 @@ over the evaluated tasks (18 for the full Playroom suite), and draws the rates w
 error bars.
 
 Task names: a task's ``task_id`` indexes the Playroom task order
-(:data:`lerobot_play.envs.playroom.tasks.TASK_NAMES`) unless another list of names is given.
+(:data:`lerobot_play.envs.playroom.config.ALL_TASK_NAMES`: the 18 tasks, then ``chain_2`` .. ``chain_5``)
+unless another list of names is given. Chain tasks get their own table: chains completed, and the share
+of subtasks done (the chain env's reward is 1 per completed subtask, so ``sum_rewards / N``).
+:func:`write_sweep_report` turns several runs (e.g. ``--env.ee_perturbation_m`` = 0, 0.1, ..., 0.4)
+into success vs. the swept value.
 
 Intervals: ``"wilson"`` (Wilson score; default) or ``"clopper_pearson"`` (exact, conservative), both
 computed here from the standard library (no SciPy).
@@ -38,11 +42,20 @@ class TaskResult:
     name: str
     episodes: int
     successes: int
+    chain_length: int = 0
+    """Subtasks per episode for a ``chain_N`` task (0 for a single task)."""
+    subtasks_done: float = 0.0
+    """Subtasks completed over all episodes (sum of the episodes' summed rewards; chains only)."""
 
     @property
     def rate(self) -> float:
         """Success fraction in [0, 1]."""
         return self.successes / self.episodes
+
+    @property
+    def subtask_rate(self) -> float:
+        """Share of the chain's subtasks completed, in [0, 1] (chains only)."""
+        return self.subtasks_done / (self.episodes * self.chain_length) if self.chain_length else 0.0
 
 
 def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
@@ -116,10 +129,15 @@ def _check_counts(successes: int, n: int, confidence: float) -> None:
 
 
 def default_task_names() -> tuple[str, ...]:
-    """The Playroom task order that ``task_id`` indexes."""
-    from lerobot_play.envs.playroom.tasks import TASK_NAMES
+    """The Playroom task order that ``task_id`` indexes (18 tasks, then the chains)."""
+    from lerobot_play.envs.playroom.config import ALL_TASK_NAMES
 
-    return TASK_NAMES
+    return ALL_TASK_NAMES
+
+
+def _chain_length(name: str) -> int:
+    prefix, _, n = name.partition("chain_")
+    return int(n) if not prefix and n.isdigit() else 0
 
 
 def load_eval_info(path: Path, task_names: Sequence[str] | None = None) -> list[TaskResult]:
@@ -147,6 +165,8 @@ def load_eval_info(path: Path, task_names: Sequence[str] | None = None) -> list[
             raise ValueError(
                 f"{path}: per_task[{i}].task_id is {task_id!r}; expected an index into the {len(names)} task names"
             )
+        length = _chain_length(names[task_id])
+        rewards = entry["metrics"].get("sum_rewards") or [0.0] * len(successes) if length else []
         results.append(
             TaskResult(
                 task_group=str(entry.get("task_group", "")),
@@ -154,13 +174,43 @@ def load_eval_info(path: Path, task_names: Sequence[str] | None = None) -> list[
                 name=names[task_id],
                 episodes=len(successes),
                 successes=sum(bool(s) for s in successes),
+                chain_length=length,
+                subtasks_done=float(sum(min(float(r), length) for r in rewards)),
             )
         )
     return sorted(results, key=lambda r: (r.task_group, r.task_id))
 
 
 def markdown_report(results: Sequence[TaskResult], method: str = "wilson", confidence: float = 0.95) -> str:
-    """A markdown table, one row per task, then the average over the tasks."""
+    """A markdown table, one row per task, then the average over the tasks; chains in a second table."""
+    singles = [r for r in results if not r.chain_length]
+    chains = [r for r in results if r.chain_length]
+    text = _single_table(singles, method, confidence) if singles else ""
+    return text + (_chain_table(chains, method, confidence) if chains else "")
+
+
+def _chain_table(results: Sequence[TaskResult], method: str, confidence: float) -> str:
+    rows = [
+        "",
+        f"| chain | id | episodes | chains completed | success % | {round(100 * confidence)}% interval | "
+        "subtasks done % |",
+        "|---|---:|---:|---:|---:|---|---:|",
+    ]
+    for r in results:
+        lo, hi = binomial_interval(r.successes, r.episodes, method, confidence)
+        rows.append(
+            f"| {r.name} | {r.task_id} | {r.episodes} | {r.successes} | {100 * r.rate:.1f} | "
+            f"[{100 * lo:.1f}, {100 * hi:.1f}] | {100 * r.subtask_rate:.1f} |"
+        )
+    rows += [
+        "",
+        "Chains: success = every subtask done in order; subtasks done % = completed subtasks / (episodes x N) "
+        "(the chain env's summed reward per episode is its number of completed subtasks).",
+    ]
+    return "\n".join(rows) + "\n"
+
+
+def _single_table(results: Sequence[TaskResult], method: str, confidence: float) -> str:
     pct = round(100 * confidence)
     label = (
         {"wilson": "Wilson", "clopper_pearson": "Clopper-Pearson"}[method] if method in INTERVALS else method
@@ -214,8 +264,9 @@ def write_report(
     bars = [
         (r.name, r.rate, *binomial_interval(r.successes, r.episodes, method, confidence)) for r in results
     ]
-    average = sum(r.rate for r in results) / len(results)
-    title = f"success per task, {round(100 * confidence)}% {method} intervals; dashed: {len(results)}-task average"
+    averaged = [r for r in results if not r.chain_length] or list(results)
+    average = sum(r.rate for r in averaged) / len(averaged)
+    title = f"success per task, {round(100 * confidence)}% {method} intervals; dashed: {len(averaged)}-task average"
     draw_bar_chart(bars, average, png_path, title=title)
     return md_path, png_path
 
@@ -228,10 +279,58 @@ _LABEL_SPACE = 130  # px: room below the axis for the rotated task names
 _BAR_COLOR, _ERR_COLOR, _GRID_COLOR, _AVG_COLOR = (76, 114, 176), (20, 20, 20), (225, 225, 225), (200, 60, 40)
 
 
+def write_sweep_report(
+    values: Sequence[float],
+    eval_infos: Sequence[Path],
+    output_dir: Path,
+    method: str = "wilson",
+    confidence: float = 0.95,
+    label: str = "ee_perturbation_m",
+) -> tuple[Path, Path]:
+    """Success vs. a swept env setting: ``sweep_report.md`` + ``sweep_report.png`` in ``output_dir``.
+
+    One ``lerobot-eval`` run per value (e.g. ``--env.ee_perturbation_m=0.2``); per value the single-task
+    average (mean of the per-task rates) with the interval of the pooled counts.
+
+    Raises:
+        ValueError: if the two lists differ in length or are empty.
+    """
+    if not values or len(values) != len(eval_infos):
+        raise ValueError(
+            f"sweep: expected as many values as eval_info files (>= 1), got {len(values)} and {len(eval_infos)}"
+        )
+    pct, rows, bars = round(100 * confidence), [], []
+    for value, path in zip(values, eval_infos, strict=True):
+        results = [r for r in load_eval_info(path) if not r.chain_length]
+        if not results:
+            raise ValueError(f"{path}: no single-task results to sweep over")
+        mean = sum(r.rate for r in results) / len(results)
+        n, k = sum(r.episodes for r in results), sum(r.successes for r in results)
+        lo, hi = binomial_interval(k, n, method, confidence)
+        rows.append(
+            f"| {value:g} | {len(results)} | {n} | {k} | {100 * mean:.1f} | [{100 * lo:.1f}, {100 * hi:.1f}] |"
+        )
+        bars.append((f"{value:g}", mean, lo, hi))
+    out = Path(output_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    md_path, png_path = out / "sweep_report.md", out / "sweep_report.png"
+    header = [
+        f"# Success vs. {label}\n",
+        f"![success vs {label}]({png_path.name})\n",
+        f"| {label} | tasks | episodes | successes | task-average success % | {pct}% interval (pooled) |",
+        "|---:|---:|---:|---:|---:|---|",
+    ]
+    sources = ["", *(f"- {v:g}: `{p}`" for v, p in zip(values, eval_infos, strict=True))]
+    md_path.write_text("\n".join(header + rows + sources) + "\n")
+    draw_bar_chart(bars, None, png_path, title=f"task-average success vs {label}, {pct}% {method} intervals")
+    return md_path, png_path
+
+
 def draw_bar_chart(
-    bars: Sequence[tuple[str, float, float, float]], average: float, path: Path, title: str = ""
+    bars: Sequence[tuple[str, float, float, float]], average: float | None, path: Path, title: str = ""
 ) -> None:
-    """Draw (name, rate, low, high) bars (fractions in [0, 1]) with error bars to a PNG at ``path``."""
+    """Draw (name, rate, low, high) bars (fractions in [0, 1]) with error bars to a PNG at ``path``
+    (and a dashed line at ``average`` unless it is None)."""
     from PIL import Image, ImageDraw, ImageFont
 
     font = ImageFont.load_default()
@@ -263,8 +362,8 @@ def draw_bar_chart(
         ImageDraw.Draw(label).text((0, 1), name, fill="black", font=font)
         rotated = label.rotate(90, expand=True)
         image.paste(rotated, (int(centre - rotated.width / 2), bottom + 6))
-    y_avg = y_of(average)
-    for x in range(_MARGIN_LEFT, width - _MARGIN_RIGHT, 10):
+    for x in range(_MARGIN_LEFT, width - _MARGIN_RIGHT, 10) if average is not None else ():
+        y_avg = y_of(average)
         draw.line([(x, y_avg), (min(x + 5, width - _MARGIN_RIGHT), y_avg)], fill=_AVG_COLOR, width=2)
     draw.line([(_MARGIN_LEFT, _MARGIN_TOP), (_MARGIN_LEFT, bottom)], fill="black")
     draw.line([(_MARGIN_LEFT, bottom), (width - _MARGIN_RIGHT, bottom)], fill="black")

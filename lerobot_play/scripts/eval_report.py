@@ -3,7 +3,15 @@
 Reads a stock ``lerobot-eval`` ``eval_info.json`` and writes ``eval_report.md`` (per-task table: task name,
 episodes, successes, success %, binomial interval, and the average over the tasks) and
 ``eval_report.png`` (bar chart with the intervals as error bars) into ``--output_dir`` (default: the
-directory of ``eval_info.json``).
+directory of ``eval_info.json``). Chain tasks (``chain_N``) get a second table with the share of subtasks
+done.
+
+Sweep (e.g. the end-effector perturbation protocol, one ``lerobot-eval`` run per value)::
+
+    lerobot-play eval-report --sweep_values=[0,0.1,0.2,0.3,0.4] \
+        --sweep_eval_infos=[E0/eval_info.json,E1/eval_info.json,...] --output_dir=DIR
+
+writes ``DIR/sweep_report.md`` and ``DIR/sweep_report.png`` (task-average success per value).
 """
 
 from __future__ import annotations
@@ -14,7 +22,7 @@ from pathlib import Path
 
 import draccus
 
-from lerobot_play.eval_report import INTERVALS, write_report
+from lerobot_play.eval_report import INTERVALS, write_report, write_sweep_report
 
 
 @dataclass
@@ -26,17 +34,36 @@ class EvalReportConfig:
         output_dir: where to write ``eval_report.md`` and ``eval_report.png`` (default: next to eval_info).
         interval: binomial interval, ``wilson`` or ``clopper_pearson``.
         confidence: confidence level of the intervals, in (0, 1).
+        sweep_values: swept setting of each run (e.g. ``ee_perturbation_m`` 0, 0.1, ..., 0.4); with
+            ``sweep_eval_infos`` (same length) this writes a sweep report instead of a per-task one.
+        sweep_eval_infos: the runs' ``eval_info.json`` files, in the order of ``sweep_values``.
+        sweep_label: name of the swept setting in the report.
     """
 
     eval_info: Path | None = None
     output_dir: Path | None = None
     interval: str = "wilson"
     confidence: float = 0.95
+    sweep_values: list[float] | None = None
+    sweep_eval_infos: list[Path] | None = None
+    sweep_label: str = "ee_perturbation_m"
 
     def __post_init__(self) -> None:
-        if self.eval_info is None:
+        if self.sweep_values is not None or self.sweep_eval_infos is not None:
+            values, infos = self.sweep_values or [], self.sweep_eval_infos or []
+            if not values or len(values) != len(infos):
+                raise ValueError(
+                    f"--sweep_values ({len(values)}) and --sweep_eval_infos ({len(infos)}): expected two "
+                    "non-empty lists of the same length"
+                )
+            missing = [str(p) for p in infos if not Path(p).is_file()]
+            if missing:
+                raise ValueError(f"--sweep_eval_infos: no such file(s) {missing}")
+            if self.output_dir is None:
+                raise ValueError("--output_dir is required with --sweep_values")
+        elif self.eval_info is None:
             raise ValueError("--eval_info is required: the eval_info.json written by lerobot-eval")
-        if not Path(self.eval_info).is_file():
+        elif not Path(self.eval_info).is_file():
             raise ValueError(
                 f"--eval_info={self.eval_info}: no such file (expected lerobot-eval's eval_info.json)"
             )
@@ -51,6 +78,18 @@ def main(argv: list[str]) -> None:
         cfg = draccus.parse(config_class=EvalReportConfig, args=argv)
     except draccus.utils.ParsingError as err:  # draccus wraps our ValueError: show its message, not a trace
         sys.exit(f"lerobot-play eval-report: {err.__cause__ or err}")
+    if cfg.sweep_values is not None:
+        md_path, png_path = write_sweep_report(
+            cfg.sweep_values,
+            cfg.sweep_eval_infos,
+            cfg.output_dir,
+            cfg.interval,
+            cfg.confidence,
+            cfg.sweep_label,
+        )
+        print(md_path.read_text())
+        print(f"wrote {md_path} and {png_path}")
+        return
     md_path, png_path = write_report(cfg.eval_info, cfg.output_dir, cfg.interval, cfg.confidence)
     print(md_path.read_text())
     print(f"wrote {md_path} and {png_path}")

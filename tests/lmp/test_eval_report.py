@@ -86,8 +86,8 @@ def test_average_is_the_mean_of_task_rates():
 def test_bad_eval_info_names_the_entry(tmp_path):
     with pytest.raises(ValueError, match="per_task"):
         load_eval_info(_eval_info(tmp_path / "a.json", []))
-    with pytest.raises(ValueError, match=r"per_task\[0\].task_id is 18"):
-        load_eval_info(_eval_info(tmp_path / "b.json", [(18, [True])]))
+    with pytest.raises(ValueError, match=r"per_task\[0\].task_id is 22"):
+        load_eval_info(_eval_info(tmp_path / "b.json", [(22, [True])]))  # 18-21: chain_2..chain_5
     with pytest.raises(ValueError, match=r"per_task\[1\].metrics.successes"):
         load_eval_info(_eval_info(tmp_path / "c.json", [(0, [True]), (1, [])]))
 

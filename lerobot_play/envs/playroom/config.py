@@ -51,10 +51,15 @@ TASK_NAMES: tuple[str, ...] = (
     "sweep_left",
     "sweep_right",
 )
+CHAIN_LENGTHS = (2, 3, 4, 5)  # mirrors chains.CHAIN_LENGTHS (a test keeps them equal)
+CHAIN_TASK_NAMES: tuple[str, ...] = tuple(f"chain_{n}" for n in CHAIN_LENGTHS)
+"""Multi-step chain tasks (docs/chains_robustness.md); ``--env.task=chains`` selects all of them."""
+ALL_TASK_NAMES: tuple[str, ...] = TASK_NAMES + CHAIN_TASK_NAMES
+"""Every env task; a task's ``task_id`` in lerobot-eval's output is its index here (chain_2 = 18)."""
 
 
 def parse_tasks(task: str | None) -> list[str]:
-    """``"all"``, one name or a comma list -> task names in TASKS order.
+    """``"all"`` (the 18 tasks), ``"chains"``, one name or a comma list -> names in ALL_TASK_NAMES order.
 
     Raises:
         ValueError: naming the unknown task(s) and listing the valid names.
@@ -62,12 +67,14 @@ def parse_tasks(task: str | None) -> list[str]:
     if task is None or task.strip() in ("", "all"):
         return list(TASK_NAMES)
     names = [t.strip() for t in task.split(",") if t.strip()]
-    unknown = [n for n in names if n not in TASK_NAMES]
+    if "chains" in names:
+        names = [n for n in names if n != "chains"] + list(CHAIN_TASK_NAMES)
+    unknown = [n for n in names if n not in ALL_TASK_NAMES]
     if unknown:
         raise ValueError(
-            f"env.task: unknown task(s) {unknown}; expected 'all' or names from {list(TASK_NAMES)}"
+            f"env.task: unknown task(s) {unknown}; expected 'all', 'chains' or names from {list(ALL_TASK_NAMES)}"
         )
-    return [n for n in TASK_NAMES if n in names]
+    return [n for n in ALL_TASK_NAMES if n in names]
 
 
 @EnvConfig.register_subclass(ENV_TYPE)
@@ -90,6 +97,9 @@ class PlayroomEnvConfig(EnvConfig):
         cameras: camera names for the pixels obs types.
         observation_height: image height for pixels obs.
         observation_width: image width for pixels obs.
+        ee_perturbation_m: robustness protocol: at each reset the end-effector is driven by a random
+            offset of norm uniform in [0, ee_perturbation_m] (m); 0 = off. The goal is unchanged.
+        chain_version: version of the shipped chains (``suite/chains_<version>``) used by ``chain_N`` tasks.
     """
 
     task: str | None = "all"
@@ -103,6 +113,8 @@ class PlayroomEnvConfig(EnvConfig):
     cameras: tuple[str, ...] = ("side",)
     observation_height: int = 128
     observation_width: int = 128
+    ee_perturbation_m: float = 0.0
+    chain_version: str = "v1"
     features: dict[str, PolicyFeature] = field(default_factory=dict)
     features_map: dict[str, str] = field(default_factory=dict)
 
@@ -119,10 +131,18 @@ class PlayroomEnvConfig(EnvConfig):
             raise ValueError(f"env.fps: the Playroom runs at {F.FPS} Hz, got {self.fps}")
         if self.episode_length < 1:
             raise ValueError(f"env.episode_length: expected a positive int, got {self.episode_length}")
-        self._suite_instances = self._load_suite()
+        if not 0.0 <= self.ee_perturbation_m <= 1.0:
+            raise ValueError(
+                f"env.ee_perturbation_m: expected metres in [0, 1], got {self.ee_perturbation_m}"
+            )
+        single = [n for n in self.task_names if n in TASK_NAMES]
+        chains = len(single) < len(self.task_names)
+        self._suite_instances = self._load_suite() if single else None
         if self.include_goal is None:
-            self.include_goal = self._suite_instances is not None
-        if self.include_goal and self._suite_instances is None:
+            self.include_goal = self._suite_instances is not None or chains
+        if chains and not self.include_goal:
+            raise ValueError("env.include_goal: chain tasks need the goal observation; set include_goal=true")
+        if self.include_goal and single and self._suite_instances is None:
             raise ValueError(
                 "env.include_goal: the goal observation needs suite instances, but none were loaded "
                 f"(env.suite={self.suite!r}); set include_goal=false or provide {SUITE_MODULE}"
@@ -175,6 +195,7 @@ class PlayroomEnvConfig(EnvConfig):
             "include_goal": bool(self.include_goal),
             "cameras": tuple(self.cameras),
             "image_size": (self.observation_height, self.observation_width),
+            "ee_perturbation_m": float(self.ee_perturbation_m),
         }
 
     def _load_suite(self) -> dict[str, list] | None:
@@ -217,6 +238,15 @@ class PlayroomEnvConfig(EnvConfig):
         extra = {"context": "forkserver"} if env_cls is gym.vector.AsyncVectorEnv else {}
         out: dict[int, gym.vector.VectorEnv] = {}
         for name in self.task_names:
+            if name in CHAIN_TASK_NAMES:
+                fn = partial(_make_chain_env, length=int(name.split("_")[1]), version=self.chain_version)
+                fn = partial(fn, **{k: v for k, v in self.gym_kwargs.items() if k != "max_episode_steps"})
+                fn = partial(fn, steps_per_subtask=self.episode_length)
+                fns = [freeze_after_episode_end(fn) for _ in range(n_envs)]
+                out[ALL_TASK_NAMES.index(name)] = env_cls(
+                    fns, autoreset_mode=AutoresetMode.SAME_STEP, **extra
+                )
+                continue
             task_instances = None
             if instances is not None:
                 task_instances = instances.get(name) or None
@@ -232,3 +262,9 @@ def _make_env(**kwargs):
     from lerobot_play.envs.playroom.env import PlayroomEnv
 
     return PlayroomEnv(**kwargs)
+
+
+def _make_chain_env(length: int, version: str, include_goal: bool, **kwargs):
+    from lerobot_play.envs.playroom.chains import PlayroomChainEnv, load_chains
+
+    return PlayroomChainEnv(chains=load_chains(length, version), **kwargs)

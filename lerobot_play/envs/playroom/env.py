@@ -38,7 +38,7 @@ import numpy as np
 from gymnasium import spaces
 
 from lerobot_play.datasets import features as F
-from lerobot_play.envs.playroom import scenes
+from lerobot_play.envs.playroom import layout, scenes
 from lerobot_play.envs.playroom.controller import DeltaEEController
 from lerobot_play.envs.playroom.instances import TaskInstance
 from lerobot_play.envs.playroom.physics import CAMERAS, PhysicsUnstableError, PlayroomPhysics
@@ -54,6 +54,16 @@ RESET_MODES = ("start", "neutral")
 """``start``: the arm as sampled/saved; ``neutral``: the arm at the exact home pose (MCIL protocol)."""
 MAX_START_TRIES = 20
 """Start samples tried until the task predicate is false at the start."""
+EE_PERTURB_MAX_STEPS = 60
+"""Control steps the arm gets to reach a perturbed end-effector target at reset (a 0.4 m move takes ~25)."""
+EE_PERTURB_SETTLE_STEPS = 8
+"""Control steps with a still target after the perturbation move, so the arm comes to rest."""
+EE_PERTURB_TRIES = 10
+"""Offsets drawn until one leaves the scene (block, fixtures, buttons, lights) untouched."""
+EE_PERTURB_MIN_Z = F.DESK_HEIGHT + 0.04
+"""Lowest perturbed end-effector target (m): fingertips (1.5 cm below the EE point) clear of the desk."""
+EE_PERTURB_SCENE_TOL = 0.002
+"""Largest change of any environment-state entry (m or rad) a perturbation move may cause."""
 FREE_PLAY_DESCRIPTION = "free play"
 _RESET_OPTIONS = ("instance", "arm")
 
@@ -76,6 +86,9 @@ class PlayroomEnv(gym.Env):
         terminate_on_success: end the episode at the first successful step.
         raise_on_unstable: raise :class:`PhysicsUnstableError` instead of terminating with
             ``info["physics_unstable"] = True``.
+        ee_perturbation_m: robustness protocol: after each reset, drive the end-effector by a random
+            offset of norm uniform in [0, ee_perturbation_m] (m) through the controller and let it settle
+            (``info["ee_offset"]``); 0 = no perturbation. The goal is unchanged.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": F.FPS}
@@ -94,6 +107,7 @@ class PlayroomEnv(gym.Env):
         render_size: tuple[int, int] = (240, 320),
         terminate_on_success: bool = True,
         raise_on_unstable: bool = False,
+        ee_perturbation_m: float = 0.0,
     ):
         self._task: Task | None = get_task(task) if task is not None else None
         _check_choice("obs_type", obs_type, OBS_TYPES)
@@ -107,6 +121,10 @@ class PlayroomEnv(gym.Env):
         for name, size in (("image_size", image_size), ("render_size", render_size)):
             if len(size) != 2 or not all(isinstance(v, int) and 1 <= v <= 480 for v in size) or size[1] > 640:
                 raise ValueError(f"{name}: expected (height<=480, width<=640) positive ints, got {size!r}")
+        if not (isinstance(ee_perturbation_m, int | float) and 0.0 <= ee_perturbation_m <= 1.0):
+            raise ValueError(f"ee_perturbation_m: expected a float in [0, 1] (m), got {ee_perturbation_m!r}")
+        self.ee_perturbation_m = float(ee_perturbation_m)
+        self.ee_offset = np.zeros(3)
         self.task = task
         self.task_description = self._task.description if self._task else FREE_PLAY_DESCRIPTION
         self.obs_type = obs_type
@@ -194,6 +212,9 @@ class PlayroomEnv(gym.Env):
         if arm == "neutral":
             scenes.arm_neutral(self.physics)
             scenes.finish(self.physics)
+        self.ee_offset = np.zeros(3)
+        if self.ee_perturbation_m > 0:
+            self._perturb_end_effector()
         self.controller.reset()
         self._start = self.physics.snapshot()
         self._elapsed = 0
@@ -213,6 +234,48 @@ class PlayroomEnv(gym.Env):
             if task is None or not task.predicate(start, start):
                 return
         raise RuntimeError(f"task {self.task!r}: no valid start state in {MAX_START_TRIES} samples")
+
+    def _perturb_end_effector(self) -> None:
+        """Drive the hand by a random offset (norm ~ U[0, ee_perturbation_m], direction uniform on the sphere,
+        target clipped to the workspace and above the desk) with the controller, then let it settle.
+
+        A draw whose move changes the environment state (it bumped the block or a fixture) is undone and
+        redrawn, up to :data:`EE_PERTURB_TRIES` times; then the hand stays where the reset put it.
+        """
+        saved, scene0 = self.physics.get_state(), self._scene_signature()
+        low = np.maximum(layout.WORKSPACE_LOW, [-np.inf, -np.inf, EE_PERTURB_MIN_Z])
+        for _ in range(EE_PERTURB_TRIES):
+            direction = self.np_random.normal(size=3)
+            radius = self.np_random.uniform(0.0, self.ee_perturbation_m)
+            ee0 = self.physics.ee_pos().copy()
+            target = np.clip(ee0 + radius * direction / np.linalg.norm(direction), low, layout.WORKSPACE_HIGH)
+            self.controller.reset()
+            action = np.zeros(F.ACTION_DIM)
+            for step in range(EE_PERTURB_MAX_STEPS + EE_PERTURB_SETTLE_STEPS):
+                lead = target - self.controller.target_pos if step < EE_PERTURB_MAX_STEPS else 0.0
+                action[:3] = np.clip(lead, F.ACTION_LOW[:3], F.ACTION_HIGH[:3])
+                self.controller.apply(action)
+                self.physics.step()
+            moved = np.abs(self._scene_signature() - scene0).max() > EE_PERTURB_SCENE_TOL
+            if not (moved or self.physics.instability()):
+                self.ee_offset = self.physics.ee_pos() - ee0
+                return
+            self.physics.set_state(saved)
+        logger.warning("ee_perturbation_m: no offset in %d draws left the scene untouched", EE_PERTURB_TRIES)
+
+    def _scene_signature(self) -> np.ndarray:
+        """Block position and quaternion (sign-fixed), door, drawer, buttons, lights: what a perturbation
+        move must not change (quaternions, not Euler angles, which jump near an upright block's gimbal lock)."""
+        pos, quat = self.physics.block_pose()
+        quat = quat if quat[0] >= 0 else -quat
+        fixtures = self.physics.observation_vector()[F.STATE_DIM + 6 :]
+        return np.concatenate([pos, quat, fixtures, self.physics.lights_array()])
+
+    def _begin_subtask(self, task: str, goal: np.ndarray) -> None:
+        """Switch the episode to ``task`` with ``goal``, re-snapshotting its start now (chain mode)."""
+        self._episode_task = get_task(task)
+        self.goal = np.asarray(goal, dtype=np.float64).copy()
+        self._start = self.physics.snapshot()
 
     def step(self, action):
         a = np.asarray(action, dtype=np.float64)
@@ -253,6 +316,7 @@ class PlayroomEnv(gym.Env):
             "physics_unstable": bool(reason),
             "unstable_reason": reason,
             "lights": self.physics.lights_array(),
+            "ee_offset": self.ee_offset.copy(),
         }
 
     # ------------------------------------------------------------------ helpers

@@ -87,14 +87,30 @@ class LMPPolicy(PreTrainedPolicy):
         """Forget the plan, the decoder state and the re-planning clock (lerobot-eval: each rollout)."""
         self._plan: Tensor | None = None
         self._rnn_state: RecurrentState | None = None
+        self._plan_goal: Tensor | None = None  # (B, G) goal of the last call
         self._steps_since_plan = 0
+
+    def _replan_where_goal_changed(self, state: Tensor, goal: Tensor) -> None:
+        """Envs whose goal differs from the last call's (a chain moved on to its next subgoal) get a fresh
+        plan from the prior and a zero decoder state at once; the others keep theirs (and the clock)."""
+        changed = (goal != self._plan_goal).any(dim=-1)  # (B,)
+        if not bool(changed.any()):
+            return
+        prior = self.model.proposal(state[changed], goal[changed])  # over (b, Z)
+        fresh = prior.rsample() if self.config.plan_selection == "sample" else prior.mean  # (b, Z)
+        self._plan = self._plan.clone()
+        self._plan[changed] = fresh
+        self._rnn_state = tuple(
+            s.clone().index_fill_(1, changed.nonzero().squeeze(1), 0.0) for s in self._rnn_state
+        )
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
         """Next action (B, A), normalized units (the postprocessor unnormalizes).
 
         Every ``replan_every`` calls (and on the first call after ``reset``) z is drawn afresh from the
-        prior p(z | current state, goal) and the decoder state restarts from zeros.
+        prior p(z | current state, goal) and the decoder state restarts from zeros; an env whose goal
+        changed since the last call (chains: the next subgoal) re-plans the same way at once.
 
         Args:
             batch: ``observation.state`` (B, 8), ``observation.environment_state`` (B, 11) and
@@ -113,6 +129,9 @@ class LMPPolicy(PreTrainedPolicy):
             self._plan = prior.rsample() if self.config.plan_selection == "sample" else prior.mean  # (B, Z)
             self._rnn_state = self.model.decoder.core.initial_state(state.shape[0], device, state.dtype)
             self._steps_since_plan = 0
+        else:
+            self._replan_where_goal_changed(state, goal)
+        self._plan_goal = goal.clone()  # (B, G)
         dist, self._rnn_state = self.model.decoder.step(state, goal, self._plan, self._rnn_state)
         self._steps_since_plan += 1
         return dist.select(self.config.action_selection, self.config.temperature)  # (B, A)
