@@ -21,8 +21,8 @@ RANDOM_FRAMES_PER_S = 600.0
 """Random exploration, one worker (measured 600)."""
 MERGE_S = 3.0
 """In-process merge of a few datasets after the first LeRobot import (measured 1-3 s)."""
-EVAL_STEP_S = 0.012
-"""One control step of one eval env batch of 2 with a tiny LMP (wall, loaded box: 26 s CPU / 18 x 240)."""
+EVAL_STEP_S = 0.02
+"""One control step of a 2-env eval batch, tiny LMP (measured 0.008-0.029 s wall on the loaded box)."""
 TRAIN_STEP_S = {
     # (policy, hidden size) -> s per step at batch 64, one torch thread, bf16, loaded box
     ("play_bc", 64): 0.17,  # measured 0.083 s at batch 32
@@ -35,6 +35,13 @@ TRAIN_STEP_S = {
     ("lmp", 2048): 32.0,  # docs/lmp.md, paper size
 }
 """Measured (or, where marked in docs/pipeline.md, extrapolated) train step costs."""
+GPU_TRAIN_STEP_S = {
+    # ASSUMED, not measured (no GPU lent to this task): cuDNN LSTM, batch 64 x 64 steps, one data-centre GPU
+    ("play_bc", 1024): 0.03,
+    ("play_bc", 2048): 0.06,
+    ("lmp", 2048): 0.12,
+}
+"""Assumed GPU train step costs for the ``paper`` config's estimate (see docs/pipeline.md)."""
 FRAMES_PER_HOUR = 30 * 3600
 
 
@@ -45,11 +52,12 @@ def _hidden(overrides: list[str], key: str, default: int) -> int:
     return default
 
 
-def train_step_s(policy: str, hidden: int, batch_size: int) -> float:
+def train_step_s(policy: str, hidden: int, batch_size: int, device: str = "cpu") -> float:
     """Per-step cost: the measured size nearest ``hidden`` (log scale), scaled by width^2 and batch size."""
-    sizes = [h for p, h in TRAIN_STEP_S if p == policy]
+    table = TRAIN_STEP_S if device == "cpu" else GPU_TRAIN_STEP_S
+    sizes = [h for p, h in table if p == policy]
     nearest = min(sizes, key=lambda h: abs(math.log(h / hidden)))
-    return TRAIN_STEP_S[(policy, nearest)] * (hidden / nearest) ** 2 * batch_size / 64
+    return table[(policy, nearest)] * (hidden / nearest) ** 2 * batch_size / 64
 
 
 def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
@@ -61,20 +69,24 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         rate = CLONE_FRAMES_PER_S if group == "cloned" else RANDOM_FRAMES_PER_S
         return CLI_STARTUP_S + float(flags["hours"]) * FRAMES_PER_HOUR / rate
     if group == "train_play_bc":
+        default = 2048 if "paper" in cfg.play_bc.config_path else 256
         hidden = int(
-            flags.get("policy.rnn_hidden_size", _hidden(cfg.play_bc.overrides, "rnn_hidden_size", 256))
+            flags.get("policy.rnn_hidden_size", _hidden(cfg.play_bc.overrides, "rnn_hidden_size", default))
         )
-        return CLI_STARTUP_S + cfg.play_bc.steps * train_step_s("play_bc", hidden, cfg.play_bc.batch_size)
+        return CLI_STARTUP_S + cfg.play_bc.steps * train_step_s(
+            "play_bc", hidden, cfg.play_bc.batch_size, cfg.device
+        )
     if group == "train_lmp":
-        hidden = _hidden(cfg.lmp.overrides, "decoder_hidden_size", 256)
-        return CLI_STARTUP_S + cfg.lmp.steps * train_step_s("lmp", hidden, cfg.lmp.batch_size)
+        default = 2048 if "paper" in cfg.lmp.config_path else 256
+        hidden = _hidden(cfg.lmp.overrides, "decoder_hidden_size", default)
+        return CLI_STARTUP_S + cfg.lmp.steps * train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
     if group == "eval":
         from lerobot_play.envs.playroom.tasks import TASK_NAMES
 
         e = cfg.eval
         tasks = len(TASK_NAMES) if e.task == "all" else len(e.task.split(","))
         batches = -(-e.n_episodes // e.batch_size)
-        per_step = EVAL_STEP_S * max(1.0, e.batch_size / 2)
+        per_step = EVAL_STEP_S * (0.5 + 0.25 * e.batch_size)  # the policy call is shared by the batch
         return CLI_STARTUP_S + tasks * batches * e.episode_length * per_step
     if group == "merge":
         return MERGE_S

@@ -125,19 +125,29 @@ def test_report_numbers_are_the_eval_json_numbers(finished):
         assert row, f"no row for {label} in report.md"
         assert float(row.group(1)) == pytest.approx(mean, abs=0.05) and float(row.group(2)) == 0.0
         assert (out / "eval" / cond / "seed0" / "eval_report.md").is_file()
-    for needle in (
-        "65.6",
-        "74.6",
-        "## Hardware",
-        "torch:",
-        "mujoco:",
-        "lerobot:",
-        "| human | human |",
-        "seed",
-    ):
+    for needle in ("65.6", "74.6", "## Hardware", "torch:", "mujoco:", "lerobot:", "LMP seeds: [0]"):
         assert needle in report
+    human_frames = json.loads((out / "data" / "human" / "meta" / "info.json").read_text())["total_frames"]
+    assert re.search(rf"^\| record \(`[^`]+`\) \| human \| \d+ \| {human_frames} \|", report, re.M)
     for png in ("success_vs_hours.png", "coverage.png", "coverage_rate.png"):
         assert (out / "analyses" / png).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_report_follows_an_edited_eval_json(finished):
+    """Flip one task's result in an eval JSON, re-run only the analyses: the report shows the new number."""
+    out, _, _ = finished
+    path = out / "eval" / "human" / "seed0" / "eval_info.json"
+    info = json.loads(path.read_text())
+    info["per_task"][0]["metrics"]["successes"] = [not info["per_task"][0]["metrics"]["successes"][0]]
+    path.write_text(json.dumps(info))
+    cfg = tiny_config(out)
+    cfg.force = ["analyses"]
+    again = run(cfg, say=lambda _line: None)
+    assert (
+        again.decisions["analyses"] is Decision.RUN and again.decisions["eval_human_seed0"] is Decision.SKIP
+    )
+    row = re.search(r"^\| human \|[^\n]*\| ([0-9.]+) \+- ", (out / "report.md").read_text(), re.M)
+    assert float(row.group(1)) == pytest.approx(_mean_from_eval_json(path), abs=0.05)
 
 
 def test_second_run_skips_every_stage(finished):
