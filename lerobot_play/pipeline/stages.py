@@ -27,6 +27,8 @@ BIN = Path(sys.executable).parent
 OUT_TOKEN = "$OUT"
 """The results folder in fingerprinted parameters (a moved folder keeps its fingerprints)."""
 HUMAN_REPO_ID = "local/human_play"
+CHECKPOINTS_PER_RUN = 4
+"""lerobot-train checkpoints per training stage (an interrupted one resumes from the last of them)."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +108,7 @@ def _train_command(
         f"--output_dir={output}",
         f"--steps={train_cfg.steps}",
         f"--batch_size={train_cfg.batch_size}",
-        f"--save_freq={train_cfg.steps}",
+        f"--save_freq={max(1, train_cfg.steps // CHECKPOINTS_PER_RUN)}",
         f"--log_freq={max(1, min(100, train_cfg.steps // 4))}",
         f"--seed={seed}",
         f"--policy.device={device}",
