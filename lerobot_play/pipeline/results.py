@@ -82,7 +82,7 @@ def write_analyses(conditions: list[Condition], cfg: PipelineConfig, out: Path, 
         series.append(Series("human + random", *_curve(results, "random")))
     png = output.with_name("success_vs_hours.png")
     title = f"18-task success vs hours of play added ({len(cfg.lmp.seeds)} seed(s), error bars: std)"
-    line_chart(series, png, title, "hours added", "success %")
+    line_chart(series, png, title, "hours added", "success %", ymax=100)
     data = {"conditions": results, "seeds": cfg.lmp.seeds, "figure": png.name, "paper": PAPER}
     output.write_text(json.dumps(data, indent=1))
     return data
