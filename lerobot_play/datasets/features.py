@@ -61,7 +61,13 @@ STATE_DIMS: tuple[Dim, ...] = (
     Dim("ee_roll", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler x (xyz order)"),
     Dim("ee_pitch", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler y"),
     Dim("ee_yaw", "rad", -_PI, _PI, "end-effector orientation vs. the home frame, Euler z"),
-    Dim("finger_left", "m", -0.002, 0.042, "left finger opening from the gripper centre line (joint range 0..0.04)"),
+    Dim(
+        "finger_left",
+        "m",
+        -0.002,
+        0.042,
+        "left finger opening from the gripper centre line (joint range 0..0.04)",
+    ),
     Dim("finger_right", "m", -0.002, 0.042, "right finger opening from the gripper centre line (0..0.04)"),
 )
 
@@ -73,7 +79,13 @@ ENV_DIMS: tuple[Dim, ...] = (
     Dim("block_roll", "rad", -_PI, _PI, "block orientation, Euler x (xyz order)"),
     Dim("block_pitch", "rad", -_PI, _PI, "block orientation, Euler y"),
     Dim("block_yaw", "rad", -_PI, _PI, "block orientation, Euler z"),
-    Dim("door", "m", -0.005, 0.285, "sliding-door position along its rail (0 = fully left/closed, 0.28 = right)"),
+    Dim(
+        "door",
+        "m",
+        -0.005,
+        0.285,
+        "sliding-door position along its rail (0 = fully left/closed, 0.28 = right)",
+    ),
     Dim("drawer", "m", -0.005, 0.155, "drawer opening (0 = closed, 0.15 = fully open)"),
     Dim("button_red", "m", -0.002, 0.017, "red button displacement (0 = up, at rest; travel 0.015)"),
     Dim("button_green", "m", -0.002, 0.017, "green button displacement"),
@@ -122,12 +134,27 @@ SOURCE_KEY = "source"
 SOURCES: tuple[str, ...] = ("human", "cloned", "random")
 
 
-def dataset_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)) -> dict:
+EPISODE_SEED_KEY = "episode_seed"
+"""Per-frame column: the seed of the scene reset the frame's episode started from."""
+PRODUCER_KEY = "producer"
+"""Per-frame column: id of what produced the frame (operator version, policy checkpoint, ...)."""
+PROVENANCE_FEATURES: dict[str, dict] = {
+    EPISODE_SEED_KEY: {"dtype": "int64", "shape": (1,), "names": None},
+    PRODUCER_KEY: {"dtype": "string", "shape": (1,), "names": None},
+}
+"""The provenance columns every written play dataset carries (``dataset_features(provenance=True)``)."""
+
+
+def dataset_features(
+    camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128), *, provenance: bool = False
+) -> dict:
     """LeRobotDataset ``features`` for a play dataset (state, environment state, action, source, cameras).
 
     Args:
         camera_names: cameras to store as ``observation.images.<name>`` videos; none by default.
         image_size: (height, width) of each camera image.
+        provenance: also the :data:`PROVENANCE_FEATURES` columns (what ``datasets.writer`` writes); off
+            for bare training datasets built frame by frame.
     """
     features: dict[str, dict] = {
         OBS_STATE: {"dtype": "float32", "shape": (STATE_DIM,), "names": list(STATE_NAMES)},
@@ -135,6 +162,8 @@ def dataset_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, 
         ACTION: {"dtype": "float32", "shape": (ACTION_DIM,), "names": list(ACTION_NAMES)},
         SOURCE_KEY: {"dtype": "string", "shape": (1,), "names": None},
     }
+    if provenance:
+        features.update(PROVENANCE_FEATURES)
     height, width = image_size
     for cam in camera_names:
         features[OBS_IMAGES_PREFIX + cam] = {

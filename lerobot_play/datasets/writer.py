@@ -45,13 +45,8 @@ from lerobot_play.datasets.atomic_dir import recover_interrupted_swap, snapshot_
 
 logger = logging.getLogger(__name__)
 
-EPISODE_SEED_KEY = "episode_seed"
-PRODUCER_KEY = "producer"
-PROVENANCE_FEATURES: dict[str, dict] = {
-    EPISODE_SEED_KEY: {"dtype": "int64", "shape": (1,), "names": None},
-    PRODUCER_KEY: {"dtype": "string", "shape": (1,), "names": None},
-}
-"""Extra per-frame columns every play dataset carries next to ``features.dataset_features()``."""
+EPISODE_SEED_KEY = F.EPISODE_SEED_KEY  # re-exported: callers import the provenance keys from here too
+PRODUCER_KEY = F.PRODUCER_KEY
 
 PLAY_TASK = "play"
 """The LeRobot task string of every play frame (task labels come later, by hindsight labelling)."""
@@ -65,8 +60,8 @@ _embed_lock = threading.Lock()
 
 
 def play_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)) -> dict:
-    """The full feature dict of a play dataset: the shared schema plus :data:`PROVENANCE_FEATURES`."""
-    return {**F.dataset_features(camera_names, image_size), **PROVENANCE_FEATURES}
+    """The full feature dict of a written play dataset: the shared schema with its provenance columns."""
+    return F.dataset_features(camera_names, image_size, provenance=True)
 
 
 @contextlib.contextmanager

@@ -1,8 +1,9 @@
 """The scripted stochastic "human" play operator.
 
 :class:`PlayOperator` chains behaviours chosen at random, without resets: attempts at the Playroom tasks
-(:mod:`.skills`) and free play (:mod:`.free_play`), with choice weights that depend on the scene (you can
-only close an open drawer, only put into the shelf what you hold). Some attempts are abandoned part way
+(:mod:`.attempts`, driving the canonical task solvers), non-task moves of the held block (:mod:`.skills`)
+and free play (:mod:`.free_play`), with choice weights that depend on the scene (you can only close an open
+drawer, only put into the shelf what you hold). Some attempts are abandoned part way
 and retried, as in human play. It sees only the 19-D observation and emits 8-D delta actions through the
 same interface (and bounds) as a policy. The same seed gives the same actions for the same observations.
 
@@ -21,15 +22,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import layout
+from lerobot_play.envs.playroom.solvers.common import holding
+from lerobot_play.envs.playroom.solvers.motion import Mover
 from lerobot_play.envs.playroom.state import SceneState
 from lerobot_play.envs.playroom.tasks import achieved_tasks
 from lerobot_play.operators import free_play as fp
 from lerobot_play.operators import skills as sk
-from lerobot_play.operators.motion import Hand
-from lerobot_play.operators.solver_skills import solver_skill
+from lerobot_play.operators.attempts import TREMOR_RANGE, attempt
 
-PRODUCER = "play_operator/v1"
+PRODUCER = "play_operator/v2"
 """Producer id stored with every frame this operator records."""
 
 ABANDON_PROB = 0.08
@@ -41,21 +44,21 @@ FAILURE_DISCOUNT = 0.35
 SUCCESS_CHECK_STEPS = 4
 """Steps between checks whether the attempt in progress has achieved a task (transients such as a
 button press count)."""
+STAND_UP_WEIGHT = 2.5
+"""Choice weight of standing a held lying block on its end (the way to grasp_upright and knock)."""
 MAX_BEHAVIOUR_S = 10.0
 """A behaviour that runs longer than this is cut off (s)."""
-_FPS = 30
-SOLVER_TASKS = frozenset(
-    {"push_red", "push_green", "push_blue", "open_drawer", "close_drawer", "open_sliding", "close_sliding",
-     "rotate_left", "rotate_right", "sweep_left", "sweep_right", "knock"}
-)  # fmt: skip
-"""Operator behaviours named like a task whose solver can start from any scene that allows the task."""
+_FPS = F.FPS
+FREE_TREMOR = float(np.mean(TREMOR_RANGE))
+"""Positional tremor of the operator's own moves (m per step); task attempts draw theirs per attempt."""
 
 
 @dataclass
 class OperatorContext:
-    """What a behaviour sees: the hand (motor system), the operator's RNG and the latest scene snapshot."""
+    """What a behaviour sees: the motor system (the mirror of the controller's targets), the operator's RNG
+    and the latest scene snapshot."""
 
-    hand: Hand
+    mover: Mover
     rng: np.random.Generator
     scene: SceneState | None = None
 
@@ -78,13 +81,10 @@ class PlayOperator:
     Args:
         seed: the random seed (behaviour choice, parameters, tremor).
         free_play_weight: multiplier on the weights of free (non-task) behaviours.
-        solver_share: fraction of task attempts (of tasks with the same name as a Playroom task) made by the
-            team's scripted solvers instead of the operator's own skills.
     """
 
     seed: int = 0
     free_play_weight: float = 1.0
-    solver_share: float = 0.5
     behaviour: str = "idle"
     started: Counter = field(default_factory=Counter)
     _gen: Iterator[np.ndarray] | None = None
@@ -98,13 +98,13 @@ class PlayOperator:
 
     def __post_init__(self) -> None:
         self.rng = np.random.default_rng(self.seed)
-        self.ctx = OperatorContext(hand=Hand(self.rng), rng=self.rng)
+        self.ctx = OperatorContext(mover=Mover(self.rng, tremor=FREE_TREMOR), rng=self.rng)
 
     # ------------------------------------------------------------------ public API
     def reset(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> None:
         """Start from a (new) scene: targets follow the actual pose, no behaviour in progress."""
         self.ctx.scene = SceneState.from_observation(agent_pos, environment_state)
-        self.ctx.hand.sync(agent_pos, reset=True)
+        self.ctx.mover.sync(agent_pos, reset=True)
         self._gen, self._retry, self.behaviour = None, None, "idle"
 
     @property
@@ -115,14 +115,14 @@ class PlayOperator:
     def act(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> np.ndarray:
         """The 8-D action for this step (float32, within the action bounds)."""
         self.ctx.scene = SceneState.from_observation(agent_pos, environment_state)
-        self.ctx.hand.sync(agent_pos)
+        self.ctx.mover.sync(agent_pos)
         for _ in range(3):  # a behaviour may end without acting; pick another (never loops for long)
             if self._gen is None:
                 self._start(self._choose())
             action = self._next()
             if action is not None:
                 return action
-        return next(self.ctx.hand.hold(1.0 / _FPS))
+        return self.ctx.mover.idle()
 
     # ------------------------------------------------------------------ internals
     def _next(self) -> np.ndarray | None:
@@ -168,60 +168,59 @@ class PlayOperator:
             return option
         options = [o for o in self._options() if o.weight > 0]
         weights = np.array([o.weight * FAILURE_DISCOUNT ** self._fails[o.name] for o in options])
-        option = options[int(self.rng.choice(len(options), p=weights / weights.sum()))]
-        if option.name in SOLVER_TASKS and self.rng.random() < self.solver_share:
-            return _Option(f"solver_{option.name}", solver_skill(option.name), option.weight)
-        return option
+        return options[int(self.rng.choice(len(options), p=weights / weights.sum()))]
 
     def _options(self) -> list[_Option]:
-        s, ctx = self.ctx.scene, self.ctx
-        held = sk.holding(ctx)
+        s = self.ctx.scene
         free = self.free_play_weight
-        if held:
+        if holding(s):
             return [
-                _Option("place_on_desk", sk.place_on_desk, 1.5),
+                _Option("place_on_desk", sk.place_on_desk, 1.5, is_task=False),
                 _Option(
                     "place_near_drawer",
                     lambda c: sk.place_on_desk(c, near_drawer=True),
                     0.8 + 2.0 * (s.drawer > 0.11),
+                    is_task=False,
                 ),
-                _Option("put_into_shelf", sk.put_into_shelf, 2.5 * (not _in_shelf(s))),
-                _Option("drop_into_drawer", sk.drop_into_drawer, 2.5 * (s.drawer > 0.1)),
-                _Option("stand_up", sk.stand_up, 2.5 * (s.block_long_axis_up() < 0.3)),
+                _task("put_into_shelf", 2.5 * (not _in_shelf(s))),
+                _Option("drop_into_drawer", sk.drop_into_drawer, 2.5 * (s.drawer > 0.1), is_task=False),
+                _Option(
+                    "stand_up", sk.stand_up, STAND_UP_WEIGHT * (s.block_long_axis_up() < 0.3), is_task=False
+                ),
                 _Option("wave_block", fp.wave_block, 0.6 * free, is_task=False),
             ]
         on_desk = _on_desk(s)
         upright = s.block_long_axis_up() > 0.7
-        reachable = on_desk or _in_shelf(s) or (_in_drawer(s) and s.drawer > 0.1 and _graspable_in_drawer(s))
+        lying = on_desk and not upright
         return [
-            _Option("push_red", lambda c: sk.push_button(c, 0), 1.0),
-            _Option("push_green", lambda c: sk.push_button(c, 1), 1.0),
-            _Option("push_blue", lambda c: sk.push_button(c, 2), 1.0),
-            _Option("open_drawer", sk.open_drawer, 2.0 * (s.drawer < 0.08) + 0.2),
-            _Option("close_drawer", sk.close_drawer, 1.5 * (s.drawer > 0.03)),
-            _Option("open_sliding", sk.open_sliding, 1.5 * (s.door < 0.15) + 0.2),
-            _Option("close_sliding", sk.close_sliding, 1.5 * (s.door > 0.1)),
-            _Option("grasp", sk.grasp, (2.0 if on_desk and not upright else 4.0) * reachable),
-            _Option("rotate_left", lambda c: sk.rotate_block(c, 1.0), 1.5 * (on_desk and not upright)),
-            _Option("rotate_right", lambda c: sk.rotate_block(c, -1.0), 1.5 * (on_desk and not upright)),
-            _Option(
-                "sweep_left",
-                lambda c: sk.sweep_sideways(c, 1.0),
-                1.3 * (on_desk and s.block_pos[1] < 0.15) * (0.3 if upright else 1.0),
-            ),
-            _Option(
-                "sweep_right",
-                lambda c: sk.sweep_sideways(c, -1.0),
-                1.3 * (on_desk and s.block_pos[1] > -0.2) * (0.3 if upright else 1.0),
-            ),
-            _Option("sweep_into_drawer", sk.sweep_into_drawer, 5.0 * (on_desk and _sweepable(s))),
-            _Option("knock", sk.knock_over, 3.5 * (on_desk and upright)),
+            _task("push_red", 1.0),
+            _task("push_green", 1.0),
+            _task("push_blue", 1.0),
+            _task("open_drawer", 2.0 * (s.drawer < 0.08) + 0.2),
+            _task("close_drawer", 1.5 * (s.drawer > 0.03)),
+            _task("open_sliding", 1.5 * (s.door < 0.15) + 0.2),
+            _task("close_sliding", 1.5 * (s.door > 0.1)),
+            _task("grasp_flat", 2.0 * lying),
+            _task("grasp_upright", 4.0 * (on_desk and upright)),
+            _task("grasp_lift", 4.0 * (_in_drawer(s) and s.drawer > 0.1 and _graspable_in_drawer(s))),
+            _task("pull_out_of_shelf", 4.0 * _in_shelf(s)),
+            _task("rotate_left", 1.5 * lying),
+            _task("rotate_right", 1.5 * lying),
+            _task("sweep_left", 1.3 * (on_desk and s.block_pos[1] < 0.15) * (0.3 if upright else 1.0)),
+            _task("sweep_right", 1.3 * (on_desk and s.block_pos[1] > -0.2) * (0.3 if upright else 1.0)),
+            _task("sweep", 5.0 * (on_desk and _sweepable(s))),
+            _task("knock", 3.5 * (on_desk and upright)),
             _Option("reach_random", fp.reach_random, 1.2 * free, is_task=False),
             _Option("hover", fp.hover, 0.6 * free, is_task=False),
             _Option("fiddle_gripper", fp.fiddle_gripper, 0.5 * free, is_task=False),
             _Option("pause", fp.pause, 0.5 * free, is_task=False),
-            _Option("nudge_block", fp.nudge_block, 0.6 * free * on_desk * (not upright), is_task=False),
+            _Option("nudge_block", fp.nudge_block, 0.6 * free * lying, is_task=False),
         ]
+
+
+def _task(name: str, weight: float) -> _Option:
+    """An attempt at the task ``name`` with its solver."""
+    return _Option(name, attempt(name), weight)
 
 
 def _on_desk(s: SceneState) -> bool:
@@ -239,9 +238,9 @@ def _in_drawer(s: SceneState) -> bool:
 
 
 def _graspable_in_drawer(s: SceneState) -> bool:
-    """In the drawer the palm only fits between the side walls with the fingers closing along x, so the
-    block's long axis must lie roughly along y."""
-    return abs(float(s.block_yaw_axis()[1])) > 0.7
+    """In the drawer the grasp_lift solver takes the block with the fingers closing along y (the palm fits
+    between the front panel and the desk edge that way), so its long axis must lie roughly along x."""
+    return abs(float(s.block_yaw_axis()[0])) > 0.7
 
 
 def _sweepable(s: SceneState) -> bool:

@@ -102,3 +102,11 @@ def test_raw_scene_steps_one_second_under_random_ctrl_without_warnings():
         mujoco.mj_step(model, data, 16)
     assert data.warning.number.sum() == 0
     assert np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()
+
+
+def test_fingertips_sit_below_the_ee_point_as_layout_says(physics):
+    physics.reset_home()  # pointing down: the pads' long axis is vertical
+    ee_z = physics.ee_pos()[2]
+    for pad in ("gripper/left_pad", "gripper/right_pad"):
+        tip_z = physics.data.geom(pad).xpos[2] - physics.model.geom(pad).size[2]
+        assert ee_z - tip_z == pytest.approx(layout.FINGERTIP_BELOW_EE, abs=5e-4)

@@ -114,6 +114,9 @@ def test_shelf_tasks():
     assert achieved_tasks(desk, state(block=shelf)) == ["put_into_shelf"]
     assert "pull_out_of_shelf" in achieved_tasks(state(block=shelf), state(block=(0.5, 0.15, 0.3)))
     assert "pull_out_of_shelf" not in achieved_tasks(state(block=shelf), state(block=(0.55, 0.15, 0.175)))
+    lifted_in_cubby = state(block=(0.65, 0.15, 0.26))  # straight up inside the cubby: not out
+    assert "pull_out_of_shelf" not in achieved_tasks(state(block=shelf), lifted_in_cubby)
+    assert "pull_out_of_shelf" not in achieved_tasks(state(block=shelf), state(block=(0.65, 0.15, 0.40)))
 
 
 def test_rotate_knock_and_sweep_sideways():

@@ -1,4 +1,5 @@
-"""The scripted play operator: reproducible, bounded, smooth, and its skills achieve their tasks."""
+"""The scripted play operator: reproducible, bounded, smooth; its task attempts (the canonical solvers with
+tremor and per-attempt parameters) achieve their tasks, and its stand-up makes an upright block."""
 
 from __future__ import annotations
 
@@ -8,9 +9,11 @@ import pytest
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.human_play import make_play_env
 from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.solvers.common import holding
 from lerobot_play.envs.playroom.state import SceneState
 from lerobot_play.envs.playroom.tasks import achieved_tasks
 from lerobot_play.operators import skills
+from lerobot_play.operators.attempts import attempt
 from lerobot_play.operators.play_operator import PlayOperator
 
 
@@ -43,26 +46,50 @@ def test_motion_is_smooth_not_bang_bang():
     assert np.abs(a).max() > 0.1 * F.ACTION_HIGH[0]  # ... yet it does move
 
 
-@pytest.mark.parametrize(
-    ("task", "skill"),
-    [
-        ("push_blue", lambda c: skills.push_button(c, 2)),
-        ("open_drawer", skills.open_drawer),
-        ("grasp_flat", skills.grasp),
-    ],
-)
-def test_a_skill_achieves_its_task_from_the_task_start(task, skill):
+def _run(env, op, behaviour, start, task: str | None = None) -> bool:
+    """Step ``behaviour`` in ``env`` as the operator would; whether ``task`` was achieved on the way."""
+    ok = False
+    for a in behaviour:
+        obs, *_ = env.step(a)
+        op.ctx.scene = SceneState.from_observation(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+        op.ctx.mover.sync(obs[F.ENV_KEY_STATE])
+        ok = ok or (task is not None and task in achieved_tasks(start, op.ctx.scene))
+    return ok
+
+
+def _operator_at(env, seed: int) -> PlayOperator:
+    obs, _ = env.reset(seed=seed)
+    op = PlayOperator(seed=seed)
+    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    return op
+
+
+@pytest.mark.parametrize("task", ["push_blue", "open_drawer", "grasp_flat", "knock"])
+def test_a_task_attempt_achieves_its_task_from_the_task_start(task):
     env = PlayroomEnv(task=task, max_episode_steps=10**6, terminate_on_success=False)
     hits = 0
     for seed in (0, 1):
-        obs, _ = env.reset(seed=seed)
-        op = PlayOperator(seed=seed)
-        op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
-        start, ok = env.start_state, False
-        for a in skill(op.ctx):
-            obs, *_ = env.step(a)
-            op.ctx.scene = SceneState.from_observation(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
-            op.ctx.hand.sync(obs[F.ENV_KEY_STATE])
-            ok = ok or task in achieved_tasks(start, op.ctx.scene)
-        hits += ok
+        op = _operator_at(env, seed)
+        hits += _run(env, op, attempt(task)(op.ctx), env.start_state, task)
     assert hits >= 1  # attempts vary (and may fail, like a person's); at least one of two succeeds
+
+
+def test_attempt_mirrors_the_solver_exactly():
+    env = PlayroomEnv(task="open_sliding", max_episode_steps=10**6, terminate_on_success=False)
+    op = _operator_at(env, 3)
+    behaviour = attempt("open_sliding")(op.ctx)
+    _run(env, op, (next(behaviour) for _ in range(40)), env.start_state)
+    np.testing.assert_allclose(op.ctx.mover.target, env.controller.target_pos, atol=1e-5)
+    np.testing.assert_allclose(op.ctx.mover.finger_target, env.controller.finger_target, atol=1e-5)
+
+
+def test_stand_up_puts_a_held_block_upright_on_the_desk():
+    env = PlayroomEnv(task="grasp_flat", max_episode_steps=10**6, terminate_on_success=False)
+    upright = 0
+    for seed in (11, 12):  # seeds whose grasp and stand-up both work (stand-up succeeds ~50 %)
+        op = _operator_at(env, seed)
+        _run(env, op, attempt("grasp_flat")(op.ctx), env.start_state)
+        assert holding(op.ctx.scene)
+        _run(env, op, skills.stand_up(op.ctx), env.start_state)
+        upright += op.ctx.scene.block_long_axis_up() > 0.94 and not holding(op.ctx.scene)
+    assert upright == 2

@@ -12,6 +12,7 @@ import pytest
 
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.labeling import load_play_arrays
+from lerobot_play.operators.play_operator import PRODUCER
 from lerobot_play.scripts import record
 from lerobot_play.teleoperators import keyboard_mapping as km
 
@@ -37,7 +38,7 @@ def test_lerobot_play_record_writes_resumes_and_refuses(tmp_path, capsys):
     )
     assert (lengths >= 60).all() and (lengths <= 60 + 15 * F.FPS).all()  # cut at a boundary after 2 s
     item = ds[0]
-    assert item[F.SOURCE_KEY] == "human" and item["producer"] == "play_operator/v1"
+    assert item[F.SOURCE_KEY] == "human" and item["producer"] == PRODUCER
     assert set(ds.features) >= {F.OBS_STATE, F.OBS_ENV_STATE, F.ACTION, F.SOURCE_KEY}
     actions = load_play_arrays(root, "local/human_play")["actions"]
     assert (actions >= F.ACTION_LOW - 1e-6).all() and (actions <= F.ACTION_HIGH + 1e-6).all()

@@ -32,8 +32,9 @@ BLOCK_FLAT_Z = DESK_HEIGHT + BLOCK_HALF_SIZE[2]
 """Height of the block centre when it lies flat on the desk (m)."""
 BLOCK_UPRIGHT_Z = DESK_HEIGHT + BLOCK_HALF_SIZE[0]
 """Height of the block centre when it stands upright on the desk (m)."""
-BLOCK_PLAY_X = (0.26, 0.44)
-"""Region of the desk where play resets put the block, x (m): in front of the cabinet and buttons."""
+BLOCK_PLAY_X = (0.30, 0.44)
+"""Region of the desk where play resets put the block, x (m): in front of the cabinet and buttons. Nearer
+the base than ~0.30 m the arm cannot keep the hand level below z ~0.1 m (knock and sweep misses)."""
 BLOCK_PLAY_Y = (-0.24, 0.24)
 """Region of the desk where play resets put the block, y (m)."""
 
@@ -86,6 +87,9 @@ BUTTON_RELEASE_DEPTH = 0.004
 # --- gripper -------------------------------------------------------------------------------------------
 FINGER_RANGE = (0.0, 0.04)
 """Opening of each finger from the gripper centre line (m)."""
+FINGERTIP_BELOW_EE = 0.015
+"""The finger pads' tips reach this far below the end-effector point ``gripper/ee`` (m; the hand pointing
+down)."""
 
 # --- arm -----------------------------------------------------------------------------------------------
 HOME_ARM_QPOS = np.array([0.0, -0.4141, 0.0, -2.5842, 0.0, 2.1701, 0.0])

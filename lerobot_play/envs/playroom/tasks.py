@@ -18,7 +18,7 @@ import numpy as np
 from lerobot_play.envs.playroom import layout, scenes
 from lerobot_play.envs.playroom.state import SceneState
 
-PREDICATE_VERSION = "playroom-predicates-v1"
+PREDICATE_VERSION = "playroom-predicates-v2"
 """Version of the task definitions below; stored with suites, datasets and results."""
 
 # ---- thresholds (named, with units) ----------------------------------------------------------------------
@@ -35,7 +35,7 @@ KNOCKED_MAX_COS = 0.5  # |cos| below this = knocked over (tilted more than 60 de
 ON_DESK_MAX_RISE = 0.02  # m: block centre at most this far above its resting height = resting on the desk
 ROTATE_RANGE = (math.radians(60.0), math.radians(150.0))  # rad: yaw change counted as a ~90 deg turn
 SWEEP_DISTANCE = 0.10  # m: sideways displacement of the block for sweep_left / sweep_right
-SHELF_MARGIN = 0.02  # m: block centre this far outside the shelf cubby counts as pulled out
+SHELF_MARGIN = 0.02  # m: block centre this far outside the cubby's x/y footprint counts as pulled out
 IN_DRAWER_MAX_Z = layout.DESK_HEIGHT - 0.04  # m: block centre below this (and over the tray) = in the drawer
 GRASP_LIFT_MIN_Z = layout.BLOCK_FLAT_Z - 0.005  # m: block centre above this = out of the drawer
 
@@ -96,15 +96,16 @@ def _in_drawer(s: SceneState) -> bool:
     return bool(x0 <= x <= x1 and y <= y_back and layout.DRAWER_FLOOR_Z - 0.01 <= z <= IN_DRAWER_MAX_Z)
 
 
-def _in_shelf(s: SceneState, margin: float = 0.0) -> bool:
-    x, y, z = s.block_pos.tolist()
+def _over_shelf(s: SceneState, margin: float = 0.0) -> bool:
+    """Block centre within the cubby's x/y footprint grown by ``margin`` (at any height)."""
+    x, y, _ = s.block_pos.tolist()
     (x0, x1), (y0, y1) = layout.SHELF_INNER_X, layout.SHELF_INNER_Y
-    z0 = layout.CABINET_TOP_Z
-    return bool(
-        x0 - margin <= x <= x1 + margin
-        and y0 - margin <= y <= y1 + margin
-        and z0 - margin <= z <= z0 + 2 * layout.BLOCK_HALF_SIZE[0] + margin
-    )
+    return bool(x0 - margin <= x <= x1 + margin and y0 - margin <= y <= y1 + margin)
+
+
+def _in_shelf(s: SceneState, margin: float = 0.0) -> bool:
+    z, z0 = float(s.block_pos[2]), layout.CABINET_TOP_Z
+    return _over_shelf(s, margin) and z0 - margin <= z <= z0 + 2 * layout.BLOCK_HALF_SIZE[0] + margin
 
 
 def _yaw_change(start: SceneState, now: SceneState) -> float:
@@ -157,7 +158,7 @@ def _put_into_shelf(start: SceneState, now: SceneState) -> bool:
 
 
 def _pull_out_of_shelf(start: SceneState, now: SceneState) -> bool:
-    return _in_shelf(start) and not _in_shelf(now, margin=SHELF_MARGIN)
+    return _in_shelf(start) and not _over_shelf(now, margin=SHELF_MARGIN)  # lifting straight up is not out
 
 
 def _rotated(sign: float) -> Predicate:
@@ -302,7 +303,7 @@ TASKS: tuple[Task, ...] = (
     ),
     Task(
         name="pull_out_of_shelf",
-        description="take the block out of the shelf cubby (its centre 2 cm outside)",
+        description="take the block out of the shelf cubby (its centre 2 cm outside the cubby's footprint)",
         predicate=_pull_out_of_shelf,
         sample_start=_start(block="shelf"),
     ),

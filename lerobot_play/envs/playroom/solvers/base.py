@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Iterator, Mapping
-from typing import ClassVar
+from typing import ClassVar, Protocol
 
 import numpy as np
 
@@ -44,6 +44,14 @@ class SolverParams:
     def __post_init__(self) -> None:
         if not (0.05 <= self.speed <= 0.6):
             raise ValueError(f"speed: expected 0.05..0.6 m/s (the action bound is 0.6), got {self.speed!r}")
+
+
+class SkillContext(Protocol):
+    """What the shared skills (``common.travel``, ``pushing.push_block``, ...) drive and read: a solver, or
+    the play operator's context."""
+
+    mover: Mover
+    scene: SceneState | None
 
 
 def scene_from_obs(obs) -> SceneState:

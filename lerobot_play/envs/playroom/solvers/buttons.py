@@ -9,7 +9,7 @@ import numpy as np
 
 from lerobot_play.envs.playroom import layout
 from lerobot_play.envs.playroom.solvers.base import ScriptedSolver, SolverParams
-from lerobot_play.envs.playroom.solvers.common import CLOSED, FINGERTIP_BELOW_EE, travel, xyz
+from lerobot_play.envs.playroom.solvers.common import CLOSED, travel, xyz
 from lerobot_play.envs.playroom.solvers.motion import Action
 
 PRESS_MARGIN = 0.002
@@ -67,7 +67,7 @@ class PushButtonSolver(ScriptedSolver):
         m = self.mover
         bx, by = layout.BUTTON_XY[self.index]
         x, y = bx + p.offset_x, by + p.offset_y
-        top = layout.BUTTON_TOP_Z + FINGERTIP_BELOW_EE  # end-effector height with the tips on the cap
+        top = layout.BUTTON_TOP_Z + layout.FINGERTIP_BELOW_EE  # end-effector height with the tips on the cap
         yield from travel(self, xyz(x, y, top + p.hover), p.speed, clear_z=0.14, fingers=CLOSED, yaw=0.0)
         pressed = lambda: float(self.scene.buttons[self.index]) > layout.BUTTON_PRESS_DEPTH + PRESS_MARGIN  # noqa: E731
         depth = p.depth

@@ -8,12 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from lerobot_play.envs.playroom.solvers.base import ScriptedSolver
+from lerobot_play.envs.playroom.solvers.base import SkillContext
 from lerobot_play.envs.playroom.solvers.motion import YAW_TOL, Motion, wrap_angle
 from lerobot_play.envs.playroom.state import SceneState
 
-FINGERTIP_BELOW_EE = 0.015
-"""The finger pads reach this far below the end-effector point (m)."""
 PALM_ABOVE_EE = 0.09
 """The palm's lower face is this far above the end-effector point (m)."""
 PAD_THICKNESS = 0.01
@@ -53,7 +51,7 @@ def hand_half_extent_x(yaw: float, opening: float) -> float:
 
 
 def travel(
-    solver: ScriptedSolver,
+    solver: SkillContext,
     point: np.ndarray,
     speed: float,
     *,
@@ -115,7 +113,7 @@ def holding(scene: SceneState) -> bool:
     return near and HOLD_SUM[0] <= float(scene.fingers.sum()) <= HOLD_SUM[1]
 
 
-def retreat_up(solver: ScriptedSolver, z: float, speed: float, fingers: float | None = None) -> Motion:
+def retreat_up(solver: SkillContext, z: float, speed: float, fingers: float | None = None) -> Motion:
     """Move straight up to height ``z`` (m)."""
     m = solver.mover
     return (yield from m.move_to(xyz(*m.ee[:2], z), speed, tol=0.02, fingers=fingers))

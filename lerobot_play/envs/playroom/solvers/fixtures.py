@@ -69,12 +69,40 @@ class FixtureParams(SolverParams):
 
 
 class _DrawerSolver(ScriptedSolver):
+    """Approach the handle, stroke along y until the drawer is at the goal, back off; retried if short."""
+
     Params = FixtureParams
     default_goal: float = 0.0
+    retreat_dy: float = 0.0  # y move of the back-off after the stroke (m)
 
     def goal(self) -> float:
         g = self.params.goal if self.params.goal is not None else self.default_goal
         return float(np.clip(g, 0.0, layout.DRAWER_TRAVEL))
+
+    def script(self) -> Iterator[Action]:
+        p, m = self.params, self.mover
+        goal = self.goal()
+        x = layout.DRAWER_HANDLE_X + p.offset
+        for _ in range(MAX_TRIES):
+            start, end, tol = self.stroke(x, goal)
+            yield from travel(self, start, p.speed, clear_z=0.12, yaw=0.0, fingers=CLOSED, tol=tol)
+            done = lambda: self.at_goal(goal)  # noqa: E731
+            yield from m.move_to(end, p.push_speed, until=done, tol=0.004, max_steps=90)
+            yield from m.move_to(xyz(x, m.ee[1] + self.retreat_dy, 0.10), p.speed, tol=0.02)
+            if self.reached():
+                return
+
+    def stroke(self, x: float, goal: float) -> tuple[np.ndarray, np.ndarray, float]:
+        """(start point, end point, start tolerance) of the pull or push stroke (m)."""
+        raise NotImplementedError
+
+    def at_goal(self, goal: float) -> bool:
+        """Whether the stroke has moved the drawer to ``goal``."""
+        raise NotImplementedError
+
+    def reached(self) -> bool:
+        """Whether the drawer is where the task wants it (else the solver tries again)."""
+        raise NotImplementedError
 
 
 class OpenDrawerSolver(_DrawerSolver):
@@ -82,22 +110,18 @@ class OpenDrawerSolver(_DrawerSolver):
 
     task = "open_drawer"
     default_goal = 0.14
+    retreat_dy = 0.01
 
-    def script(self) -> Iterator[Action]:
-        p, m = self.params, self.mover
-        goal = self.goal()
-        x = layout.DRAWER_HANDLE_X + p.offset
-        for _ in range(MAX_TRIES):
-            hook_y = layout.DRAWER_HOOK_Y_CLOSED - self.scene.drawer
-            yield from travel(
-                self, xyz(x, hook_y, HOOK_Z), p.speed, clear_z=0.12, yaw=0.0, fingers=CLOSED, tol=0.006
-            )
-            done = lambda: self.scene.drawer >= goal - 0.005  # noqa: E731
-            end_y = layout.DRAWER_HOOK_Y_CLOSED - goal - PAD_THICKNESS - 0.01
-            yield from m.move_to(xyz(x, end_y, HOOK_Z), p.push_speed, until=done, tol=0.004, max_steps=90)
-            yield from m.move_to(xyz(x, m.ee[1] + 0.01, 0.10), p.speed, tol=0.02)
-            if self.scene.drawer > tasks.DRAWER_OPEN_MIN:
-                return
+    def stroke(self, x: float, goal: float) -> tuple[np.ndarray, np.ndarray, float]:
+        hook_y = layout.DRAWER_HOOK_Y_CLOSED - self.scene.drawer
+        end_y = layout.DRAWER_HOOK_Y_CLOSED - goal - PAD_THICKNESS - 0.01
+        return xyz(x, hook_y, HOOK_Z), xyz(x, end_y, HOOK_Z), 0.006
+
+    def at_goal(self, goal: float) -> bool:
+        return self.scene.drawer >= goal - 0.005
+
+    def reached(self) -> bool:
+        return self.scene.drawer > tasks.DRAWER_OPEN_MIN
 
 
 class CloseDrawerSolver(_DrawerSolver):
@@ -105,21 +129,19 @@ class CloseDrawerSolver(_DrawerSolver):
 
     task = "close_drawer"
     default_goal = 0.0
+    retreat_dy = -0.04
 
-    def script(self) -> Iterator[Action]:
-        p, m = self.params, self.mover
-        goal = self.goal()
-        x = layout.DRAWER_HANDLE_X + p.offset
-        for _ in range(MAX_TRIES):
-            face = DRAWER_HANDLE_OUTER_Y_CLOSED - self.scene.drawer
-            start = xyz(x, face - PAD_THICKNESS - PUSH_GAP, layout.DRAWER_HANDLE_Z)
-            yield from travel(self, start, p.speed, clear_z=0.12, yaw=0.0, fingers=CLOSED, tol=0.008)
-            done = lambda: self.scene.drawer <= goal + 0.005  # noqa: E731
-            end_y = DRAWER_HANDLE_OUTER_Y_CLOSED - goal - PAD_THICKNESS + 0.008
-            yield from m.move_to(xyz(x, end_y, start[2]), p.push_speed, until=done, tol=0.004, max_steps=90)
-            yield from m.move_to(xyz(x, m.ee[1] - 0.04, 0.10), p.speed, tol=0.02)
-            if self.scene.drawer < tasks.DRAWER_CLOSED_MAX:
-                return
+    def stroke(self, x: float, goal: float) -> tuple[np.ndarray, np.ndarray, float]:
+        face = DRAWER_HANDLE_OUTER_Y_CLOSED - self.scene.drawer
+        end_y = DRAWER_HANDLE_OUTER_Y_CLOSED - goal - PAD_THICKNESS + 0.008
+        z = layout.DRAWER_HANDLE_Z
+        return xyz(x, face - PAD_THICKNESS - PUSH_GAP, z), xyz(x, end_y, z), 0.008
+
+    def at_goal(self, goal: float) -> bool:
+        return self.scene.drawer <= goal + 0.005
+
+    def reached(self) -> bool:
+        return self.scene.drawer < tasks.DRAWER_CLOSED_MAX
 
 
 class _DoorSolver(ScriptedSolver):

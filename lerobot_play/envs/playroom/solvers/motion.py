@@ -83,6 +83,7 @@ class Mover:
         self.ee = np.zeros(3)
         self.ee_yaw = 0.0
         self.fingers_now = np.zeros(2)
+        self.levelling = True  # turn the orientation target back to "pointing down"; off to keep a tilt
 
     # ------------------------------------------------------------------ state
     def sync(self, agent_pos: np.ndarray, reset: bool = False) -> None:
@@ -98,14 +99,41 @@ class Mover:
             self.finger_target = self.fingers_now.copy()
             self._noise[:] = 0.0
 
-    def emit(self, d_pos: np.ndarray, d_yaw: float = 0.0, d_fingers: np.ndarray | None = None) -> Action:
-        """One action from desired deltas (clipped to the bounds); updates the target mirror."""
+    def take_over(self, other: Mover) -> None:
+        """Continue from ``other``'s mirror (its targets and tremor state): a hand-over between movers
+        driving the same controller stays exact."""
+        self.target, self.yaw = other.target.copy(), other.yaw
+        self.rot_target, self.finger_target = other.rot_target.copy(), other.finger_target.copy()
+        self._noise = other._noise.copy()
+
+    def emit(
+        self,
+        d_pos: np.ndarray,
+        d_yaw: float = 0.0,
+        d_fingers: np.ndarray | None = None,
+        *,
+        d_rot: np.ndarray | None = None,
+    ) -> Action:
+        """One action from desired deltas (clipped to the bounds); updates the target mirror.
+
+        ``d_rot`` (a world-frame rotation increment, rad) replaces the levelling and ``d_yaw``: used to
+        tilt the hand on purpose (see :attr:`levelling`).
+        """
         action = np.zeros(F.ACTION_DIM, dtype=np.float32)
         action[0:3] = np.asarray(d_pos) + self._tremor()
-        action[3:6] = self._level() + np.array([0.0, 0.0, d_yaw])
+        if d_rot is not None:
+            action[3:6] = d_rot
+        else:
+            level = self._level() if self.levelling else np.zeros(3)
+            action[3:6] = level + np.array([0.0, 0.0, d_yaw])
         if d_fingers is not None:
             action[6:8] = d_fingers
-        np.clip(action, F.ACTION_LOW, F.ACTION_HIGH, out=action)
+        return self.mirror(action)
+
+    def mirror(self, action: np.ndarray) -> Action:
+        """Clip ``action`` to the bounds and update the target mirror as the controller will; returns the
+        clipped float32 action. Also for actions produced by another mover (a task solver's)."""
+        action = np.clip(np.asarray(action, dtype=np.float32), F.ACTION_LOW, F.ACTION_HIGH)
         self._mirror_rotation(action[3:6].astype(np.float64))
         t = np.clip(self.target + action[0:3], layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
         self.target = np.clip(t, self.ee - controller.MAX_POS_LEAD, self.ee + controller.MAX_POS_LEAD)
@@ -225,6 +253,14 @@ class Mover:
                 break
             yield self.emit(np.zeros(3), 0.0, self._finger_step(goal, rate))
         yield from self.hold(settle_steps, fingers=goal)
+        return True
+
+    def tilt(self, rotvec: np.ndarray, steps: int) -> Motion:
+        """Turn the hand by the world-frame rotation vector ``rotvec`` (rad) in ``steps`` equal increments,
+        holding position; set :attr:`levelling` False first to keep the tilt afterwards."""
+        increment = np.asarray(rotvec, dtype=np.float64) / max(1, int(steps))
+        for _ in range(max(1, int(steps))):
+            yield self.emit(np.zeros(3), d_rot=increment)
         return True
 
     def turn_to(self, yaw: float, rate: float = YAW_RATE, max_steps: int = 90) -> Motion:

@@ -14,10 +14,9 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from lerobot_play.envs.playroom import layout, tasks
-from lerobot_play.envs.playroom.solvers.base import ScriptedSolver, SolverParams
+from lerobot_play.envs.playroom.solvers.base import ScriptedSolver, SkillContext, SolverParams
 from lerobot_play.envs.playroom.solvers.common import (
     CLOSED,
-    FINGERTIP_BELOW_EE,
     PAD_THICKNESS,
     closing_yaw,
     hand_half_extent_x,
@@ -28,7 +27,7 @@ from lerobot_play.envs.playroom.solvers.motion import DT, Action, Motion
 
 RAKE_OPENING = 0.02
 """Finger opening for sweeping (m per finger): a two-pad pusher 6 cm wide with a gap narrower than the block."""
-DESK_PUSH_Z = layout.DESK_HEIGHT + 0.008 + FINGERTIP_BELOW_EE
+DESK_PUSH_Z = layout.DESK_HEIGHT + 0.008 + layout.FINGERTIP_BELOW_EE
 """End-effector height when sweeping on the desk: the fingertips 8 mm above the desk top (m)."""
 KNOCK_Z = layout.BLOCK_UPRIGHT_Z + 0.045
 """End-effector height when knocking: the pads hit the standing block's top 2 cm (m)."""
@@ -69,7 +68,7 @@ def block_extent(scene, direction: np.ndarray) -> float:
 
 
 def push_block(
-    solver: ScriptedSolver,
+    solver: SkillContext,
     direction: np.ndarray,
     *,
     z: float,
@@ -126,7 +125,7 @@ def _reachable(xy: np.ndarray, x_max: float, min_radius: float) -> np.ndarray:
     return xy * (min_radius / r) if r < min_radius else xy
 
 
-def back_off(solver: ScriptedSolver, direction: np.ndarray, speed: float, up: float = 0.08) -> Motion:
+def back_off(solver: SkillContext, direction: np.ndarray, speed: float, up: float = 0.08) -> Motion:
     """Move back against the push direction and up, clear of the block."""
     m = solver.mover
     d = np.asarray(direction, dtype=np.float64)

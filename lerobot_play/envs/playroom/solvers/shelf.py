@@ -71,6 +71,21 @@ class PullOutOfShelfParams(ShelfParams):
         }
 
 
+def _grasp_carry_release(
+    solver: ScriptedSolver, floor_point: np.ndarray, *, tol: float, settle_steps: int, retreat_z: float
+) -> Iterator[Action]:
+    """Grasp the block, carry it over the shelf walls to ``floor_point`` (x, y and the height of the surface
+    it goes on, m), let go there and move up to ``retreat_z`` (m)."""
+    p: ShelfParams = solver.params
+    if not (yield from grasp_block(solver, p, lift_z=max(p.lift_z, SHELF_TRAVEL_Z))):
+        return
+    z = floor_point[2] + layout.BLOCK_HALF_SIZE[2] + FLAT_GRASP_ABOVE_CENTRE + RELEASE_ABOVE_FLOOR
+    release = xyz(floor_point[0], floor_point[1], z)
+    yield from travel(solver, release, p.speed, clear_z=SHELF_TRAVEL_Z, tol=tol)
+    yield from solver.mover.fingers(SHELF_OPEN, settle_steps=settle_steps)
+    yield from retreat_up(solver, retreat_z, p.speed)
+
+
 class PutIntoShelfSolver(ScriptedSolver):
     """Grasp the block, carry it over the cubby, lower it in and let go."""
 
@@ -79,14 +94,12 @@ class PutIntoShelfSolver(ScriptedSolver):
 
     def script(self) -> Iterator[Action]:
         p: ShelfParams = self.params
-        if not (yield from grasp_block(self, p, lift_z=max(p.lift_z, SHELF_TRAVEL_Z))):
-            return
         x = p.place_x if p.place_x is not None else SHELF_CENTRE[0]
         y = p.place_y if p.place_y is not None else SHELF_CENTRE[1]
-        z = layout.CABINET_TOP_Z + layout.BLOCK_HALF_SIZE[2] + FLAT_GRASP_ABOVE_CENTRE + RELEASE_ABOVE_FLOOR
-        yield from travel(self, xyz(x, y, z), p.speed, clear_z=SHELF_TRAVEL_Z, tol=0.008)
-        yield from self.mover.fingers(SHELF_OPEN, settle_steps=4)
-        yield from retreat_up(self, SHELF_TRAVEL_Z, p.speed)
+        floor = layout.CABINET_TOP_Z
+        yield from _grasp_carry_release(
+            self, xyz(x, y, floor), tol=0.008, settle_steps=4, retreat_z=SHELF_TRAVEL_Z
+        )
 
 
 class PullOutOfShelfSolver(ScriptedSolver):
@@ -97,11 +110,8 @@ class PullOutOfShelfSolver(ScriptedSolver):
 
     def script(self) -> Iterator[Action]:
         p: ShelfParams = self.params
-        if not (yield from grasp_block(self, p, lift_z=max(p.lift_z, SHELF_TRAVEL_Z))):
-            return
         x = p.place_x if p.place_x is not None else float(np.mean(layout.BLOCK_PLAY_X))
         y = p.place_y if p.place_y is not None else 0.10
-        z = layout.BLOCK_FLAT_Z + FLAT_GRASP_ABOVE_CENTRE + RELEASE_ABOVE_FLOOR
-        yield from travel(self, xyz(x, y, z), p.speed, clear_z=SHELF_TRAVEL_Z, tol=0.01)
-        yield from self.mover.fingers(SHELF_OPEN, settle_steps=3)
-        yield from retreat_up(self, 0.15, p.speed)
+        yield from _grasp_carry_release(
+            self, xyz(x, y, layout.DESK_HEIGHT), tol=0.01, settle_steps=3, retreat_z=0.15
+        )

@@ -1,0 +1,19 @@
+"""The provenance columns are part of the shared schema, and the writer uses exactly that schema."""
+
+from __future__ import annotations
+
+from lerobot_play.datasets import features as F
+from lerobot_play.datasets.writer import play_features
+
+
+def test_provenance_columns_are_in_the_schema_on_request():
+    bare = F.dataset_features()
+    full = F.dataset_features(provenance=True)
+    assert F.EPISODE_SEED_KEY not in bare and F.PRODUCER_KEY not in bare
+    assert full[F.EPISODE_SEED_KEY] == {"dtype": "int64", "shape": (1,), "names": None}
+    assert full[F.PRODUCER_KEY] == {"dtype": "string", "shape": (1,), "names": None}
+    assert set(full) - set(bare) == {F.EPISODE_SEED_KEY, F.PRODUCER_KEY}
+
+
+def test_writer_features_are_the_schema():
+    assert play_features(("front",), (64, 64)) == F.dataset_features(("front",), (64, 64), provenance=True)
