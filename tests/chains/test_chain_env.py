@@ -98,3 +98,16 @@ def test_stock_make_env_builds_chain_tasks():
     for group in envs.values():
         for v in group.values():
             v.close()
+
+
+def test_config_passes_the_perturbation_to_the_envs():
+    from lerobot_play.envs.playroom.config import PlayroomEnvConfig
+
+    cfg = PlayroomEnvConfig(task="chain_2", suite="none", ee_perturbation_m=0.2)
+    assert cfg.gym_kwargs["ee_perturbation_m"] == 0.2
+    with pytest.raises(ValueError, match="env.ee_perturbation_m: expected metres in \\[0, 1\\], got -1"):
+        PlayroomEnvConfig(task="push_red", suite="none", ee_perturbation_m=-1.0)
+    with pytest.raises(ValueError, match="goal observation needs suite instances"):
+        PlayroomEnvConfig(
+            task="push_red,chain_2", suite="none"
+        )  # the chain forces the goal, push_red lacks one

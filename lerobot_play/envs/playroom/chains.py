@@ -6,7 +6,9 @@ the scene; a task is kept when its predicate, taken between the state at the pre
 (its *sub-start*) and now, holds within :data:`SUBTASK_STEPS` steps; its goal is the observed 19-D state
 at that first success, which is also the next subtask's sub-start. The solver then finishes its script
 (it lets go, lifts the hand) before the next one starts. A task whose solver fails is undone (the physics
-state is restored) and the next candidate is tried; tasks do not repeat inside a chain.
+state is restored) and the next candidate is tried; tasks do not repeat inside a chain. Candidates are
+tried least-used first (counts over the chains generated so far, random order among equals), so the
+always-feasible button presses do not crowd out the tasks with narrow preconditions.
 
 The shipped file holds :data:`MAX_CHAIN_LENGTH`-step chains; ``chain_N`` (N = 2..5) evaluates the first N
 subtasks of each (CALVIN reports its 5-chains the same way). Files: ``suite/chains_<version>.npz`` (per
@@ -45,7 +47,8 @@ FINISH_STEPS = 120
 CHAIN_SEED = 200_000
 """Base seed of the shipped chains (the suite uses 100000-117999, tests 0-99)."""
 DEFAULT_VERSION = "v1"
-GENERATOR_VERSION = "playroom-chains-generator-v1"
+GENERATOR_VERSION = "playroom-chains-generator-v2"
+"""v2: candidates least-used first (v1: uniform random order)."""
 
 
 def chain_task_name(length: int) -> str:
@@ -136,22 +139,28 @@ def _run_subtask(env: PlayroomEnv, task: str, rng: np.random.Generator, obs: dic
     return goal, steps, obs
 
 
-def generate_chain(env: PlayroomEnv, seed: int, length: int = MAX_CHAIN_LENGTH) -> ChainInstance | None:
+def generate_chain(
+    env: PlayroomEnv, seed: int, length: int = MAX_CHAIN_LENGTH, usage: dict[str, int] | None = None
+) -> ChainInstance | None:
     """One chain of ``length`` subtasks from the free-play scene of ``seed`` (None if it dead-ends).
 
-    ``env`` is a free-play :class:`PlayroomEnv` (``task=None``, no instances, ``terminate_on_success=False``).
+    ``env`` is a free-play :class:`PlayroomEnv` (``task=None``, no instances, ``terminate_on_success=False``);
+    ``usage`` (task -> times used so far) orders the candidates least-used first; it is updated.
     """
+    usage = {} if usage is None else usage
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
     start_state, start_obs = env.physics.get_state(), env.physics.observation_vector()
     tasks, goals, steps = [], [], []
     while len(tasks) < length:
         saved = env.physics.get_state()
-        for index in rng.permutation(len(TASK_NAMES)):
+        order = rng.permutation(len(TASK_NAMES))
+        for index in sorted(order, key=lambda i: usage.get(TASK_NAMES[int(i)], 0)):  # stable: random ties
             task = TASK_NAMES[int(index)]
             if task in tasks:
                 continue
             sub_start = goals[-1] if goals else start_obs
+            env.controller.reset()  # every candidate starts with the target on the hand (replayable)
             result = _run_subtask(
                 env, task, np.random.default_rng([seed, len(tasks), int(index)]), obs, sub_start
             )
@@ -160,9 +169,10 @@ def generate_chain(env: PlayroomEnv, seed: int, length: int = MAX_CHAIN_LENGTH) 
                 tasks.append(task), goals.append(goal), steps.append(n)
                 break
             env.physics.set_state(saved)
-            env.controller.reset()
         else:
             return None
+    for task in tasks:
+        usage[task] = usage.get(task, 0) + 1
     return ChainInstance(
         physics_state=start_state,
         start_obs=start_obs,
@@ -178,9 +188,9 @@ def generate_chains(n_chains: int, seed: int = CHAIN_SEED, max_attempts: int | N
     if n_chains < 1:
         raise ValueError(f"n_chains: expected >= 1, got {n_chains}")
     env = PlayroomEnv(task=None, max_episode_steps=10**6, terminate_on_success=False)
-    chains, skipped = [], []
+    chains, skipped, usage = [], [], {}
     for k in range(max_attempts or 2 * n_chains + 10):
-        chain = generate_chain(env, seed + k)
+        chain = generate_chain(env, seed + k, usage=usage)
         if chain is None:
             skipped.append(seed + k)
             continue
