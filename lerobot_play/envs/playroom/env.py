@@ -60,6 +60,8 @@ EE_PERTURB_SETTLE_STEPS = 8
 """Control steps with a still target after the perturbation move, so the arm comes to rest."""
 EE_PERTURB_TRIES = 10
 """Offsets drawn until one leaves the scene (block, fixtures, buttons, lights) untouched."""
+EE_PERTURB_DIRECTION_TRIES = 20
+"""Directions drawn per offset until the target lies in the workspace (the last one is clipped)."""
 EE_PERTURB_MIN_Z = F.DESK_HEIGHT + 0.04
 """Lowest perturbed end-effector target (m): fingertips (1.5 cm below the EE point) clear of the desk."""
 EE_PERTURB_SCENE_TOL = 0.002
@@ -236,8 +238,9 @@ class PlayroomEnv(gym.Env):
         raise RuntimeError(f"task {self.task!r}: no valid start state in {MAX_START_TRIES} samples")
 
     def _perturb_end_effector(self) -> None:
-        """Drive the hand by a random offset (norm ~ U[0, ee_perturbation_m], direction uniform on the sphere,
-        target clipped to the workspace and above the desk) with the controller, then let it settle.
+        """Drive the hand by a random offset (norm ~ U[0, ee_perturbation_m], direction uniform among those
+        that keep the target in the workspace and above the desk, else clipped) with the controller, then
+        let it settle.
 
         A draw whose move changes the environment state (it bumped the block or a fixture) is undone and
         redrawn, up to :data:`EE_PERTURB_TRIES` times; then the hand stays where the reset put it.
@@ -245,10 +248,14 @@ class PlayroomEnv(gym.Env):
         saved, scene0 = self.physics.get_state(), self._scene_signature()
         low = np.maximum(layout.WORKSPACE_LOW, [-np.inf, -np.inf, EE_PERTURB_MIN_Z])
         for _ in range(EE_PERTURB_TRIES):
-            direction = self.np_random.normal(size=3)
             radius = self.np_random.uniform(0.0, self.ee_perturbation_m)
             ee0 = self.physics.ee_pos().copy()
-            target = np.clip(ee0 + radius * direction / np.linalg.norm(direction), low, layout.WORKSPACE_HIGH)
+            for _ in range(EE_PERTURB_DIRECTION_TRIES):  # rejection sampling of the direction
+                direction = self.np_random.normal(size=3)
+                target = ee0 + radius * direction / np.linalg.norm(direction)
+                if (target >= low).all() and (target <= layout.WORKSPACE_HIGH).all():
+                    break
+            target = np.clip(target, low, layout.WORKSPACE_HIGH)
             self.controller.reset()
             action = np.zeros(F.ACTION_DIM)
             for step in range(EE_PERTURB_MAX_STEPS + EE_PERTURB_SETTLE_STEPS):
