@@ -70,6 +70,10 @@ def test_seeded_reset_picks_chain_seed_mod_n_and_bad_arguments_fail():
         PlayroomChainEnv(chains=[*load_chains(2)[:1], *chains[:1]])
     with pytest.raises(ValueError, match="options\\['instance'\\]"):
         env.reset(options={"instance": None})
+    with pytest.raises(ValueError, match="expected a ChainInstance of 3 subtasks"):
+        env.reset(options={"chain": load_chains(2)[0]})
+    env.reset(options={"chain": chains[5]})
+    assert env.chain is chains[5]
 
 
 def test_stock_make_env_builds_chain_tasks():

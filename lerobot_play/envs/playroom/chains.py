@@ -327,6 +327,10 @@ class PlayroomChainEnv(PlayroomEnv):
                 "options['instance']: a chain env picks its chains itself (use options['chain'])"
             )
         chain = options.pop("chain", None)
+        if chain is not None and (not isinstance(chain, ChainInstance) or len(chain) != self.chain_length):
+            raise ValueError(
+                f"options['chain']: expected a ChainInstance of {self.chain_length} subtasks, got {chain!r}"
+            )
         if chain is None:
             n = len(self._chains)
             if seed is not None:
