@@ -94,80 +94,10 @@ def _eval_report_checks(eval_dir: Path, capsys=None) -> None:
     assert (eval_dir / "eval_report.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def _instance(task: str, seed: int):
-    """A held-out-style task instance made in the test: a start sample and a goal 2 cm further up."""
-    import numpy as np
-
-    from lerobot_play.envs.playroom.env import PlayroomEnv
-
-    env = PlayroomEnv(task=task, render_mode=None)
-    obs, _ = env.reset(seed=seed)
-    goal = env.physics.observation_vector().copy()
-    goal[2] += 0.02  # end-effector z (m)
-    instance = env.make_instance(goal=np.asarray(goal))
-    env.close()
-    return instance
-
-
-def test_stock_eval_loop_with_goal_instances_then_eval_report(trained_lmp, tmp_path, capsys):
-    """Fallback when the held-out suite has no data (the CLI test below then skips): stock lerobot-eval's
-    ``eval_policy_all`` (the loop the CLI runs) on real Playroom envs with instances made here."""
-    from functools import partial
-
-    import gymnasium as gym
-    from gymnasium.vector import AutoresetMode
-    from lerobot.envs.factory import make_env_pre_post_processors
-    from lerobot.envs.utils import freeze_after_episode_end
-    from lerobot.policies.factory import make_pre_post_processors
-    from lerobot.scripts.lerobot_eval import eval_policy_all
-
-    from lerobot_play.envs.playroom.config import TASK_NAMES, PlayroomEnvConfig
-    from lerobot_play.envs.playroom.env import PlayroomEnv
-    from lerobot_play.policies.lmp.modeling_lmp import LMPPolicy
-
-    if _suite_ready():
-        pytest.skip("the held-out suite is available: the lerobot-eval CLI test covers this")
-    env_cfg = PlayroomEnvConfig(task=",".join(EVAL_TASKS), episode_length=6, include_goal=False)
-    kwargs = {**env_cfg.gym_kwargs, "include_goal": True, "render_mode": None}
-    envs = {
-        "playroom": {
-            TASK_NAMES.index(name): gym.vector.SyncVectorEnv(
-                [
-                    freeze_after_episode_end(
-                        partial(PlayroomEnv, task=name, instances=[_instance(name, i)], **kwargs)
-                    )
-                ],
-                autoreset_mode=AutoresetMode.SAME_STEP,
-            )
-            for i, name in enumerate(EVAL_TASKS)
-        }
-    }
-    policy = LMPPolicy.from_pretrained(trained_lmp)
-    overrides = {"device_processor": {"device": "cpu"}, "rename_observations_processor": {"rename_map": {}}}
-    pre, post = make_pre_post_processors(policy.config, str(trained_lmp), preprocessor_overrides=overrides)
-    env_pre, env_post = make_env_pre_post_processors(env_cfg=env_cfg, policy_cfg=policy.config)
-    info = eval_policy_all(envs, policy, env_pre, env_post, pre, post, n_episodes=1, start_seed=0)
-    assert info["overall"]["n_episodes"] == len(EVAL_TASKS)
-    eval_dir = tmp_path / "eval"
-    eval_dir.mkdir()
-    (eval_dir / "eval_info.json").write_text(json.dumps(info, indent=2))  # as lerobot-eval writes it
-    _eval_report_checks(eval_dir)  # the lerobot-play CLI itself
-
-
-def _suite_ready() -> bool:
-    """Whether the env config finds held-out instances (so the env emits the ``goal`` observation)."""
-    from lerobot_play.envs.playroom.config import PlayroomEnvConfig
-
-    return bool(PlayroomEnvConfig(task=",".join(EVAL_TASKS)).include_goal)
-
-
 def test_lerobot_eval_cli_two_tasks_then_eval_report(trained_lmp, tmp_path, capsys):
     from lerobot_play.envs.playroom.config import PlayroomEnvConfig
 
-    if not PlayroomEnvConfig.suite_available():
-        pytest.skip(
-            "goal-conditioned lerobot-eval needs the held-out suite (lerobot_play.envs.playroom.suite)"
-        )
+    assert PlayroomEnvConfig.suite_available(), "the held-out suite ships with the package"
     eval_dir = tmp_path / "eval"
     _run(
         [
