@@ -12,16 +12,41 @@ import sys
 
 # command -> (module, one-line help). Keep sorted.
 COMMANDS: dict[str, tuple[str, str]] = {
-    "clone": ("lerobot_play.scripts.clone", "unroll a trained Play-BC for hours of cloned play (batched, sharded)"),
-    "coverage": ("lerobot_play.scripts.coverage", "quantised-cell state coverage of play datasets (PNG + JSON)"),
-    "demo": ("lerobot_play.scripts.demo", "the small end-to-end CPU demo (the README's main command)"),
-    "eval-report": ("lerobot_play.scripts.eval_report", "per-task success table + bar chart of a lerobot-eval run"),
-    "hub": ("lerobot_play.scripts.hub", "push/pull datasets and policy checkpoints to the Hub or a Hub mirror"),
+    "clone": (
+        "lerobot_play.scripts.clone",
+        "unroll a trained Play-BC for hours of cloned play (batched, sharded)",
+    ),
+    "coverage": (
+        "lerobot_play.scripts.coverage",
+        "quantised-cell state coverage of play datasets (PNG + JSON)",
+    ),
+    "demo": (
+        "lerobot_play.scripts.pipeline",
+        "the small end-to-end CPU demo: `pipeline` with its demo config",
+    ),
+    "eval-report": (
+        "lerobot_play.scripts.eval_report",
+        "per-task success table + bar chart of a lerobot-eval run",
+    ),
+    "hub": (
+        "lerobot_play.scripts.hub",
+        "push/pull datasets and policy checkpoints to the Hub or a Hub mirror",
+    ),
     "make-suite": ("lerobot_play.scripts.make_suite", "generate the held-out evaluation suite (solver runs)"),
-    "pipeline": ("lerobot_play.scripts.pipeline", "Algorithm 1 end to end: play -> Play-BC -> cloned -> LMP -> eval"),
+    "pipeline": (
+        "lerobot_play.scripts.pipeline",
+        "Algorithm 1 end to end: play -> Play-BC -> cloned -> LMP -> eval",
+    ),
     "play-stats": ("lerobot_play.scripts.play_stats", "task events per minute and coverage per play source"),
-    "random": ("lerobot_play.scripts.random_play", "random-exploration baseline play (Gaussian human-stat actions)"),
-    "record": ("lerobot_play.scripts.record", "record play (scripted operator or keyboard) as a crash-safe LeRobotDataset"),
+    "random": (
+        "lerobot_play.scripts.random_play",
+        "random-exploration baseline play (Gaussian human-stat actions)",
+    ),
+    "record": (
+        "lerobot_play.scripts.record",
+        "record play (scripted operator or keyboard) as a crash-safe LeRobotDataset",
+    ),
+    "tour": ("lerobot_play.scripts.tour", "render every task's scripted solver (MP4s + a contact sheet)"),
 }
 
 

@@ -1,9 +1,9 @@
-"""``lerobot-play demo [--output_dir=outputs/demo] [--tasks=all] [--fps=30] [--size=256]``: the rendered tour.
+"""``lerobot-play tour [--output_dir=outputs/tour] [--tasks=all] [--fps=30] [--size=256]``: the rendered tour.
 
 Runs every selected task's scripted solver once from an instance of the shipped evaluation suite, headless
 (MuJoCo EGL, shadows off), and writes one MP4 per task (GIF when no video encoder is available) plus
 ``contact_sheet.png`` with the final frame of each task. Prints where the files went and one success line
-per task. Later issues replace this with the full pipeline demo.
+per task. (The full pipeline demo is ``lerobot-play pipeline``.)
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ LABEL_HEIGHT = 18
 
 @dataclass
 class DemoConfig:
-    """Flags of ``lerobot-play demo``.
+    """Flags of ``lerobot-play tour``.
 
     Args:
         output_dir: where the videos and the contact sheet go.
@@ -38,7 +38,7 @@ class DemoConfig:
         suite_version: the suite to draw the start states from.
     """
 
-    output_dir: Path = Path("outputs/demo")
+    output_dir: Path = Path("outputs/tour")
     tasks: str = "all"
     fps: int = 30
     size: int = 256

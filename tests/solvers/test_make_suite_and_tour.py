@@ -1,4 +1,4 @@
-"""`lerobot-play make-suite` is deterministic (regenerates the shipped instances); `demo` writes its files."""
+"""`lerobot-play make-suite` is deterministic (regenerates the shipped instances); `tour` writes its files."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import json
 import numpy as np
 
 from lerobot_play.envs.playroom.suite import load_suite
-from lerobot_play.scripts import demo, make_suite
+from lerobot_play.scripts import make_suite, tour
 
 TASKS = ("push_red", "open_drawer", "grasp_flat")
 
@@ -28,8 +28,8 @@ def test_make_suite_regenerates_the_shipped_instances(tmp_path):
             np.testing.assert_array_equal(new.goal, old.goal)
 
 
-def test_demo_writes_videos_and_contact_sheet(tmp_path, capsys):
-    demo.main([f"--output_dir={tmp_path}", "--tasks=push_blue", "--size=64"])
+def test_tour_writes_videos_and_contact_sheet(tmp_path, capsys):
+    tour.main([f"--output_dir={tmp_path}", "--tasks=push_blue", "--size=64"])
     assert (tmp_path / "push_blue.mp4").stat().st_size > 0 or (tmp_path / "push_blue.gif").stat().st_size > 0
     assert (tmp_path / "contact_sheet.png").stat().st_size > 0
     assert "push_blue" in capsys.readouterr().out
