@@ -7,6 +7,7 @@ Prints the tasks whose predicates fire during the clip (hindsight, from the clip
 import sys
 from pathlib import Path
 
+import av
 import numpy as np
 import torch
 
@@ -14,7 +15,6 @@ from lerobot_play.datasets.labeling import count_events, hindsight_labels
 from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.policies.play_bc.actor import PlayBCActor
 from lerobot_play.rollout.initial_states import HumanStartStates
-from lerobot_play.scripts.demo import write_video
 
 ckpt, human, out = sys.argv[1:4]
 seconds = float(sys.argv[4]) if len(sys.argv) > 4 else 8.0
@@ -36,7 +36,14 @@ for t in range(steps):
     obs, _, terminated, truncated, _ = env.step(action)
     if terminated or truncated:
         break
-path = write_video(frames, Path(out), fps=15)
+path = Path(out)
+with av.open(str(path), mode="w") as container:  # H.264 MP4 (PyAV, installed with LeRobot)
+    stream = container.add_stream("libx264" if "libx264" in av.codecs_available else "mpeg4", rate=15)
+    stream.height, stream.width = frames[0].shape[:2]
+    stream.pix_fmt = "yuv420p"
+    for frame in frames:
+        container.mux(stream.encode(av.VideoFrame.from_ndarray(frame, format="rgb24")))
+    container.mux(stream.encode())
 events = count_events(hindsight_labels(np.array(states), np.zeros(len(states), dtype=int)))
 print(
     f"wrote {path} ({path.stat().st_size} bytes, {len(frames)} frames at 15 fps); tasks in clip: {dict(events)}"
