@@ -10,29 +10,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lerobot.configs import FeatureType, NormalizationMode, PreTrainedConfig
-from lerobot.optim import AdamConfig
+from lerobot.configs import NormalizationMode
 
-from lerobot_play.datasets.features import ACTION, OBS_ENV_STATE, OBS_STATE
 from lerobot_play.policies.common.discretized_logistic import SELECTION_MODES
-from lerobot_play.policies.common.goals import GOAL_SPACES, STATE_KEYS, goal_dim
+from lerobot_play.policies.common.goals import GOAL_SPACES, goal_dim
+from lerobot_play.policies.common.play_config import DTYPES, PlayPolicyConfig, default_normalization
 from lerobot_play.policies.common.recurrent import RNN_TYPES
-
-DTYPES = ("float32", "bfloat16", "float16")
-"""Training precisions ``lerobot-train`` can set up through Accelerate."""
-
-
-def _default_normalization() -> dict[str, NormalizationMode]:
-    return {
-        "STATE": NormalizationMode.MEAN_STD,
-        "ENV": NormalizationMode.MEAN_STD,
-        # The action head's bins span [-1, 1] = [min, max] of the dataset's actions: keep MIN_MAX.
-        "ACTION": NormalizationMode.MIN_MAX,
-    }
 
 
 @dataclass
-class GoalConditionedConfig(PreTrainedConfig):
+class GoalConditionedConfig(PlayPolicyConfig):
     """Fields of a goal-conditioned recurrent play policy pi(a_t | s_t, s_g[, z]).
 
     Args:
@@ -67,7 +54,7 @@ class GoalConditionedConfig(PreTrainedConfig):
     """
 
     n_obs_steps: int = 1
-    normalization_mapping: dict[str, NormalizationMode] = field(default_factory=_default_normalization)
+    normalization_mapping: dict[str, NormalizationMode] = field(default_factory=default_normalization)
 
     # Goal.
     goal_space: str = "full"
@@ -135,61 +122,6 @@ class GoalConditionedConfig(PreTrainedConfig):
         if not ok:
             raise ValueError(f"{type(self).__name__}.{name} must be {expected}, got {getattr(self, name)!r}")
 
-    def _check_choice(self, name: str, value: str, choices: tuple[str, ...]) -> None:
-        if value not in choices:
-            raise ValueError(f"{type(self).__name__}.{name} must be one of {choices}, got {value!r}")
-
-    # Dataset contract: single frames; windows and goals are cut from RAM by the policy.
-    @property
-    def observation_delta_indices(self) -> None:
-        return None
-
-    @property
-    def action_delta_indices(self) -> None:
-        return None
-
-    @property
-    def reward_delta_indices(self) -> None:
-        return None
-
-    def get_optimizer_preset(self) -> AdamConfig:
-        return AdamConfig(
-            lr=self.optimizer_lr,
-            betas=self.optimizer_betas,
-            weight_decay=self.optimizer_weight_decay,
-            grad_clip_norm=self.optimizer_grad_clip_norm,
-        )
-
-    def get_scheduler_preset(self) -> None:
-        """Constant learning rate, as in LfP."""
-        return None
-
-    def validate_features(self) -> None:
-        """Check that the robot state, the environment state and the action are among the features.
-
-        Raises:
-            ValueError: naming the missing or mistyped feature.
-        """
-        expected = {OBS_STATE: FeatureType.STATE, OBS_ENV_STATE: FeatureType.ENV}
-        for key, ftype in expected.items():
-            feature = self.input_features.get(key)
-            if feature is None:
-                raise ValueError(
-                    f"{type(self).__name__} needs input feature {key!r} ({ftype.value}); the dataset/env "
-                    f"provides {sorted(self.input_features)}"
-                )
-            if len(feature.shape) != 1:
-                raise ValueError(f"input feature {key!r} must be a vector, got shape {tuple(feature.shape)}")
-        action = self.output_features.get(ACTION)
-        if action is None or len(action.shape) != 1:
-            got = None if action is None else tuple(action.shape)
-            raise ValueError(f"{type(self).__name__} needs a vector output feature {ACTION!r}; got {got}")
-
-    @property
-    def state_dims(self) -> dict[str, int]:
-        """Width of each state input (robot, environment), from the input features."""
-        return {key: int(self.input_features[key].shape[0]) for key in STATE_KEYS}
-
     @property
     def state_dim(self) -> int:
         """Width of the concatenated state input (19)."""
@@ -199,8 +131,3 @@ class GoalConditionedConfig(PreTrainedConfig):
     def goal_dim(self) -> int:
         """Width of the goal input (19 or 11)."""
         return goal_dim(self.goal_space)
-
-    @property
-    def action_dim(self) -> int:
-        """Width of the action, from the output features."""
-        return int(self.output_features[ACTION].shape[0])

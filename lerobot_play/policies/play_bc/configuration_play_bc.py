@@ -9,28 +9,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lerobot.configs import FeatureType, NormalizationMode, PreTrainedConfig
-from lerobot.optim import AdamConfig
+from lerobot.configs import NormalizationMode, PreTrainedConfig
 
-from lerobot_play.datasets.features import ACTION, OBS_ENV_STATE, OBS_STATE
 from lerobot_play.policies.common.discretized_logistic import SELECTION_MODES
+from lerobot_play.policies.common.play_config import DTYPES, PlayPolicyConfig, default_normalization
 from lerobot_play.policies.common.recurrent import RNN_TYPES
-
-DTYPES = ("float32", "bfloat16", "float16")
-
-
-def _default_normalization() -> dict[str, NormalizationMode]:
-    return {
-        "STATE": NormalizationMode.MEAN_STD,
-        "ENV": NormalizationMode.MEAN_STD,
-        # The action head's 256 bins span [-1, 1] = [min, max] of the dataset's actions: keep MIN_MAX.
-        "ACTION": NormalizationMode.MIN_MAX,
-    }
 
 
 @PreTrainedConfig.register_subclass("play_bc")
 @dataclass
-class PlayBCConfig(PreTrainedConfig):
+class PlayBCConfig(PlayPolicyConfig):
     """Play-BC: a recurrent policy over the full state with a discretized-logistic mixture head.
 
     Args:
@@ -63,7 +51,7 @@ class PlayBCConfig(PreTrainedConfig):
 
     # Inputs / outputs.
     n_obs_steps: int = 1
-    normalization_mapping: dict[str, NormalizationMode] = field(default_factory=_default_normalization)
+    normalization_mapping: dict[str, NormalizationMode] = field(default_factory=default_normalization)
 
     # Network.
     rnn_type: str = "lstm"
@@ -118,69 +106,3 @@ class PlayBCConfig(PreTrainedConfig):
                 f"PlayBCConfig.normalization_mapping['ACTION'] must be MIN_MAX (the action bins span the "
                 f"dataset's [min, max]), got {action_mode}"
             )
-
-    @staticmethod
-    def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> None:
-        if value not in choices:
-            raise ValueError(f"PlayBCConfig.{name} must be one of {choices}, got {value!r}")
-
-    # Dataset contract: single frames. Windows are cut from RAM by the policy (see policies/common/windows.py).
-    @property
-    def observation_delta_indices(self) -> None:
-        return None
-
-    @property
-    def action_delta_indices(self) -> None:
-        return None
-
-    @property
-    def reward_delta_indices(self) -> None:
-        return None
-
-    def get_optimizer_preset(self) -> AdamConfig:
-        return AdamConfig(
-            lr=self.optimizer_lr,
-            betas=self.optimizer_betas,
-            weight_decay=self.optimizer_weight_decay,
-            grad_clip_norm=self.optimizer_grad_clip_norm,
-        )
-
-    def get_scheduler_preset(self) -> None:
-        """Constant learning rate, as in the paper and LfP."""
-        return None
-
-    @property
-    def state_keys(self) -> tuple[str, str]:
-        """The two state inputs, concatenated in this order into the 19-D network input."""
-        return (OBS_STATE, OBS_ENV_STATE)
-
-    def validate_features(self) -> None:
-        """Check that the robot state, the environment state and the action are among the features.
-
-        Raises:
-            ValueError: naming the missing or mistyped feature.
-        """
-        expected = {OBS_STATE: FeatureType.STATE, OBS_ENV_STATE: FeatureType.ENV}
-        for key, ftype in expected.items():
-            feature = self.input_features.get(key)
-            if feature is None:
-                raise ValueError(
-                    f"Play-BC needs input feature {key!r} ({ftype.value}); the dataset/env provides "
-                    f"{sorted(self.input_features)}"
-                )
-            if len(feature.shape) != 1:
-                raise ValueError(f"input feature {key!r} must be a vector, got shape {tuple(feature.shape)}")
-        action = self.output_features.get(ACTION)
-        if action is None or len(action.shape) != 1:
-            got = None if action is None else tuple(action.shape)
-            raise ValueError(f"Play-BC needs a vector output feature {ACTION!r}; got {got}")
-
-    @property
-    def state_dims(self) -> dict[str, int]:
-        """Width of each state input, from the input features."""
-        return {key: int(self.input_features[key].shape[0]) for key in self.state_keys}
-
-    @property
-    def action_dim(self) -> int:
-        """Width of the action, from the output features."""
-        return int(self.output_features[ACTION].shape[0])
