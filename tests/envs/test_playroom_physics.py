@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import drive_to
+from env_driving import drive_to
 
 from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import layout

@@ -2,9 +2,9 @@
 
 import pytest
 import torch
-from conftest import write_play_dataset
 from lerobot.configs import NormalizationMode, PreTrainedConfig
 from lerobot.policies.factory import make_policy
+from play_datasets import write_play_dataset
 
 from lerobot_play.datasets.features import OBS_ENV_STATE, OBS_STATE, dataset_features
 from lerobot_play.policies.play_bc import PlayBCConfig

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import torch
-from conftest import EPISODE_LENGTHS
+from play_datasets import EPISODE_LENGTHS
 
 from lerobot_play.datasets.features import ACTION, ACTION_DIM, ENV_DIM, OBS_ENV_STATE, OBS_STATE, STATE_DIM
 from lerobot_play.policies.common.windows import FrameTable
