@@ -13,13 +13,10 @@
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass
 from typing import Any
 
 import torch
-from lerobot.processor import NormalizerProcessorStep
-from lerobot.processor.converters import batch_to_transition, transition_to_batch
 from torch import Tensor, nn
 
 from lerobot_play.datasets.features import ACTION, OBS_GOAL
@@ -30,12 +27,8 @@ from lerobot_play.policies.common.discretized_logistic import (
 from lerobot_play.policies.common.goal_config import GoalConditionedConfig
 from lerobot_play.policies.common.goals import hindsight_goal, last_real_step, select_goal_dims
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
-from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY, FrameTable
-
-logger = logging.getLogger(__name__)
-
-TABLE_CHECK_ATOL = 1e-4
-"""Largest allowed gap (normalized units) between the RAM table and the trainer's batch for one frame."""
+from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
+from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
 
 
 @dataclass
@@ -118,21 +111,7 @@ class GoalWindowSource:
 
     def __init__(self, config: GoalConditionedConfig, dataset_meta: Any, dataset_stats: dict | None) -> None:
         self.config = config
-        check_dataset_features(config, dataset_meta.features)
-        widths = {**config.state_dims, ACTION: config.action_dim}
-        table = FrameTable.from_dataset_meta(dataset_meta, widths)
-        normalizer = NormalizerProcessorStep(
-            features={**config.input_features, **config.output_features},
-            norm_map=config.normalization_mapping,
-            stats=dataset_stats,
-        )
-        normalized = transition_to_batch(normalizer(batch_to_transition(dict(table.columns))))
-        device = torch.device(config.device or "cpu")
-        table.map_columns(
-            lambda key, col: normalized[key].to(device=device, dtype=torch.float32).contiguous()
-        )
-        self.table = table
-        logger.info("%s window table: %d frames from %s", config.type, table.num_frames, dataset_meta.root)
+        self.table = load_frame_table(config, dataset_meta, dataset_stats)
 
     def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
         """Windows starting at the batch's frames ``index`` (B,), each relabelled with its last real state."""
@@ -140,37 +119,10 @@ class GoalWindowSource:
             raise KeyError(f"{self.config.type} training batch needs the absolute frame index {INDEX_KEY!r}")
         cfg = self.config
         win = self.table.windows(batch[INDEX_KEY], cfg.window_min_length, cfg.window_max_length, generator)
-        self._check_matches(batch, {key: value[:, 0] for key, value in win.values.items()})
+        check_table_matches(cfg.type, batch, {key: value[:, 0] for key, value in win.values.items()})
         states = state_input(cfg, win.values, window=True)  # (B, T, 19)
         goal = hindsight_goal(win.last, cfg.goal_space).clamp(-cfg.input_clip, cfg.input_clip)  # (B, G)
         return TrainingWindows(states=states, actions=win.values[ACTION], goal=goal, is_pad=win.is_pad)
-
-    def _check_matches(self, batch: dict[str, Tensor], first: dict[str, Tensor]) -> None:
-        """The table's first window frame must equal the (normalized) frame the trainer loaded."""
-        for key, value in first.items():
-            if key not in batch:
-                continue
-            gap = (batch[key].to(value.device, value.dtype) - value).abs().max().item()
-            if gap > TABLE_CHECK_ATOL:
-                raise RuntimeError(
-                    f"{self.config.type} window table disagrees with the trainer's batch for {key!r} (max gap "
-                    f"{gap:.3g}): the table was read from another dataset, or with other normalization stats"
-                )
-
-
-def check_dataset_features(config: GoalConditionedConfig, features: dict[str, dict]) -> None:
-    """Fail fast when a dataset lacks a needed feature or its widths differ from the policy's.
-
-    Raises:
-        ValueError: naming the feature, the dataset's shape and the expected one.
-    """
-    expected = {**config.state_dims, ACTION: config.action_dim}
-    for key, width in expected.items():
-        if key not in features:
-            raise ValueError(f"dataset has no feature {key!r}; {config.type} expects one of shape ({width},)")
-        shape = tuple(features[key]["shape"])
-        if shape != (width,):
-            raise ValueError(f"dataset feature {key!r} has shape {shape}; {config.type} expects ({width},)")
 
 
 def masked_action_nll(

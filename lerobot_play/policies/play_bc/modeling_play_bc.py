@@ -14,13 +14,10 @@ into a :class:`~lerobot_play.policies.common.windows.FrameTable` (RAM, normalize
 
 from __future__ import annotations
 
-import logging
 from typing import Any
 
 import torch
 from lerobot.policies.pretrained import PreTrainedPolicy
-from lerobot.processor import NormalizerProcessorStep
-from lerobot.processor.converters import batch_to_transition, transition_to_batch
 from safetensors import safe_open
 from torch import Tensor, nn
 
@@ -30,13 +27,9 @@ from lerobot_play.policies.common.discretized_logistic import (
     DiscretizedLogisticMixture,
 )
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
+from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY, FrameTable
 from lerobot_play.policies.play_bc.configuration_play_bc import PlayBCConfig
-
-logger = logging.getLogger(__name__)
-
-TABLE_CHECK_ATOL = 1e-4
-"""Largest allowed gap (normalized units) between the RAM table and the trainer's batch for one frame."""
 
 
 class PlayBCPolicy(PreTrainedPolicy):
@@ -65,7 +58,6 @@ class PlayBCPolicy(PreTrainedPolicy):
         self.model = PlayBCNetwork(config)
         self._table: FrameTable | None = None  # plain attribute: never in the state_dict
         if dataset_meta is not None:
-            check_dataset_features(config, dataset_meta.features)
             self._table = load_frame_table(config, dataset_meta, dataset_stats)
         self._rnn_state: RecurrentState | None = None
 
@@ -156,21 +148,9 @@ class PlayBCPolicy(PreTrainedPolicy):
             raise KeyError(f"Play-BC training batch needs the absolute frame index {INDEX_KEY!r}")
         cfg = self.config
         win = self._table.windows(batch[INDEX_KEY], cfg.window_min_length, cfg.window_max_length)
-        self._check_table_matches(batch, {k: v[:, 0] for k, v in win.values.items()})
+        check_table_matches(self.name, batch, {k: v[:, 0] for k, v in win.values.items()})
         windows = {key: v.to(device) for key, v in win.values.items()}
         return self._state_input(windows, window=True), windows[ACTION], win.is_pad.to(device)
-
-    def _check_table_matches(self, batch: dict[str, Tensor], first: dict[str, Tensor]) -> None:
-        """The RAM table's first window frame must equal the (normalized) frame the trainer loaded."""
-        for key, value in first.items():
-            if key not in batch:
-                continue
-            gap = (batch[key].to(value.device, value.dtype) - value).abs().max().item()
-            if gap > TABLE_CHECK_ATOL:
-                raise RuntimeError(
-                    f"Play-BC window table disagrees with the trainer's batch for {key!r} (max gap {gap:.3g}): "
-                    "the table was read from another dataset, or with other normalization stats"
-                )
 
     def _state_input(self, batch: dict[str, Tensor], window: bool) -> Tensor:
         """Concatenate the state inputs into (B, D) or (B, T, D), checking their widths."""
@@ -233,36 +213,3 @@ class PlayBCNetwork(nn.Module):
         """(B, D) states of one step -> mixture over (B, A) and the new recurrent state."""
         features, state = self.core.step(x, state)  # (B, H)
         return self.head(features), state
-
-
-def check_dataset_features(config: PlayBCConfig, features: dict[str, dict]) -> None:
-    """Fail fast when a dataset lacks a needed feature or its widths differ from the policy's.
-
-    Raises:
-        ValueError: naming the feature, the dataset's shape and the expected one.
-    """
-    expected = {**config.state_dims, ACTION: config.action_dim}
-    for key, width in expected.items():
-        if key not in features:
-            raise ValueError(f"dataset has no feature {key!r}; Play-BC expects one of shape ({width},)")
-        shape = tuple(features[key]["shape"])
-        if shape != (width,):
-            raise ValueError(
-                f"dataset feature {key!r} has shape {shape}; this Play-BC (config or checkpoint) expects ({width},)"
-            )
-
-
-def load_frame_table(config: PlayBCConfig, dataset_meta: Any, dataset_stats: dict | None) -> FrameTable:
-    """Read the state and action columns into RAM and normalize them once with the stock normalizer."""
-    widths = {**config.state_dims, ACTION: config.action_dim}
-    table = FrameTable.from_dataset_meta(dataset_meta, widths)
-    normalizer = NormalizerProcessorStep(
-        features={**config.input_features, **config.output_features},
-        norm_map=config.normalization_mapping,
-        stats=dataset_stats,
-    )
-    normalized = transition_to_batch(normalizer(batch_to_transition(dict(table.columns))))
-    device = torch.device(config.device or "cpu")
-    table.map_columns(lambda key, col: normalized[key].to(device=device, dtype=torch.float32).contiguous())
-    logger.info("Play-BC window table: %d frames from %s", table.num_frames, dataset_meta.root)
-    return table
