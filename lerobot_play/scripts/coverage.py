@@ -17,10 +17,10 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import draccus
 import numpy as np
 
 from lerobot_play.datasets import features as F
+from lerobot_play.scripts.dataset_args import parse_dataset_command
 
 HUMAN = "human"
 """The source whose min/max define the bins and whose curve comes first."""
@@ -111,18 +111,7 @@ def format_table(curves: list[dict]) -> str:
 
 def main(argv: list[str]) -> None:
     """Parse positional dataset roots and ``--key=value`` flags; write and print the coverage report."""
-    positional = [a for a in argv if not a.startswith("--")]
-    flags = [a for a in argv if a.startswith("--")]
-    try:
-        cfg = draccus.parse(config_class=CoverageConfig, args=flags)
-    except draccus.utils.ParsingError as err:
-        sys.exit(f"lerobot-play coverage: {err.__cause__ or err}")
-    roots = [Path(p) for p in [*positional, *cfg.datasets]]
-    if not roots:
-        sys.exit("lerobot-play coverage: expected at least one dataset root (positional or --datasets=[...])")
-    for root in roots:
-        if not (root / "meta" / "info.json").is_file():
-            sys.exit(f"lerobot-play coverage: {root}: not a LeRobotDataset root (no meta/info.json)")
+    cfg, roots = parse_dataset_command("coverage", CoverageConfig, argv)
     png = Path(cfg.output)
     json_path = Path(cfg.json) if cfg.json else png.with_suffix(".json")
     try:

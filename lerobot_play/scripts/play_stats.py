@@ -23,10 +23,10 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import draccus
 import numpy as np
 
 from lerobot_play.datasets import features as F
+from lerobot_play.scripts.dataset_args import parse_dataset_command
 
 HUMAN = "human"
 """The source whose min/max define the coverage bins and which comes first in the cumulative count."""
@@ -227,20 +227,7 @@ def format_tables(stats: list[SourceStats], curves: list[dict]) -> str:
 
 def main(argv: list[str]) -> None:
     """Parse positional dataset roots and ``--key=value`` flags; print (and write) the play statistics."""
-    positional = [a for a in argv if not a.startswith("--")]
-    flags = [a for a in argv if a.startswith("--")]
-    try:
-        cfg = draccus.parse(config_class=PlayStatsConfig, args=flags)
-    except draccus.utils.ParsingError as err:
-        sys.exit(f"lerobot-play play-stats: {err.__cause__ or err}")
-    roots = [Path(p) for p in [*positional, *cfg.datasets]]
-    if not roots:
-        sys.exit(
-            "lerobot-play play-stats: expected at least one dataset root (positional or --datasets=[...])"
-        )
-    for root in roots:
-        if not (root / "meta" / "info.json").is_file():
-            sys.exit(f"lerobot-play play-stats: {root}: not a LeRobotDataset root (no meta/info.json)")
+    cfg, roots = parse_dataset_command("play-stats", PlayStatsConfig, argv)
     try:
         stats, curves = play_stats(load_play(roots))
     except ValueError as err:

@@ -1,0 +1,31 @@
+"""Argument parsing shared by the commands that take play datasets as positional roots."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import draccus
+
+
+def parse_dataset_command(command: str, config_class: type, argv: list[str]) -> tuple[object, list[Path]]:
+    """``(config, dataset roots)`` from positional roots, ``--datasets=[...]`` and ``--key=value`` flags.
+
+    Exits with a message naming ``lerobot-play <command>`` on bad flags, no roots, or a root that is not a
+    LeRobotDataset. ``config_class`` must have a ``datasets`` field.
+    """
+    positional = [a for a in argv if not a.startswith("--")]
+    flags = [a for a in argv if a.startswith("--")]
+    try:
+        cfg = draccus.parse(config_class=config_class, args=flags)
+    except draccus.utils.ParsingError as err:
+        sys.exit(f"lerobot-play {command}: {err.__cause__ or err}")
+    roots = [Path(p) for p in [*positional, *cfg.datasets]]
+    if not roots:
+        sys.exit(
+            f"lerobot-play {command}: expected at least one dataset root (positional or --datasets=[...])"
+        )
+    for root in roots:
+        if not (root / "meta" / "info.json").is_file():
+            sys.exit(f"lerobot-play {command}: {root}: not a LeRobotDataset root (no meta/info.json)")
+    return cfg, roots
