@@ -1,4 +1,4 @@
-"""`lerobot-play make-suite` is deterministic (regenerates the shipped instances); `tour` writes its files."""
+"""`lerobot-play make-suite` regenerates the shipped instances (to float rounding); `tour` writes its files."""
 
 from __future__ import annotations
 
@@ -24,8 +24,10 @@ def test_make_suite_regenerates_the_shipped_instances(tmp_path):
         assert len(regenerated[task]) == 2
         for new, old in zip(regenerated[task], shipped[task][:2], strict=True):
             assert new.meta["seed"] == old.meta["seed"]
-            np.testing.assert_array_equal(new.physics_state, old.physics_state)
-            np.testing.assert_array_equal(new.goal, old.goal)
+            # Same seeds, same solver rollouts; floats agree to rounding across CPU types (MuJoCo and
+            # numpy take different SIMD paths on AVX2 and AVX-512 machines: ~1e-13 here).
+            np.testing.assert_allclose(new.physics_state, old.physics_state, rtol=0, atol=1e-9)
+            np.testing.assert_allclose(new.goal, old.goal, rtol=0, atol=1e-9)
 
 
 def test_tour_writes_videos_and_contact_sheet(tmp_path, capsys):
