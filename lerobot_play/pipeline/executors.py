@@ -33,13 +33,20 @@ def shard_roots(generation_output: Path) -> list[Path]:
     return shards
 
 
-def merge_command(stage: Stage, roots: list[Path]) -> list[str]:
-    """The ``lerobot-edit-dataset`` merge command equivalent to the merge stage over ``roots``."""
+def planned_shard_roots(generation_output: Path, num_shards: int) -> list[Path]:
+    """The shard datasets a clone/random run with ``num_shards`` workers writes (``shards/shard-00000``...)."""
+    from lerobot_play.rollout.runner import SHARDS_DIR
+
+    return [generation_output / SHARDS_DIR / f"shard-{i:05d}" for i in range(num_shards)]
+
+
+def merge_command(executable: str, repo_id: str, output: Path, roots: list[Path]) -> list[str]:
+    """The ``lerobot-edit-dataset`` merge command of ``roots`` into ``output`` (one repo id per root)."""
     repo_ids = [f"local/part{i}" for i in range(len(roots))]
     return [
-        stage.command[0],
-        f"--new_repo_id={stage.params['repo_id']}",
-        f"--new_root={stage.output}",
+        executable,
+        f"--new_repo_id={repo_id}",
+        f"--new_root={output}",
         "--operation.type=merge",
         f"--operation.repo_ids={repo_ids}",
         f"--operation.roots={[str(r) for r in roots]}",
@@ -54,7 +61,12 @@ def merge(stage: Stage, runner: Runner) -> None:
 
     human, generated = (runner.by_name[d].output for d in stage.deps)
     roots = [human, *shard_roots(generated)]
-    exact = merge_command(stage, roots)
+    exact = merge_command(stage.command[0], stage.params["repo_id"], stage.output, roots)
+    if exact != stage.command:
+        raise ValueError(
+            f"{stage.name}: the generated run has shards {[str(r) for r in roots[1:]]}, the plan expected "
+            f"{stage.command[-1]}; re-run its generation stage (--force='[{stage.deps[1]}]')"
+        )
     runner.say(f"  merging {len(roots)} datasets into {stage.output}; by hand:\n  $ {shlex.join(exact)}")
     mark_started(stage.output, stage.fingerprint, {"command": exact, "deps": stage.deps})
     datasets = [

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lerobot_play.pipeline.config import PipelineConfig, resolve_config_file
+from lerobot_play.pipeline.executors import merge_command, planned_shard_roots
 from lerobot_play.pipeline.state import fingerprint
 
 BIN = Path(sys.executable).parent
@@ -186,15 +187,11 @@ class _Builder:
             label = f"human+{source} {_fmt_hours(hours)}" + (f" [{variant}]" if variant else "")
             slug = f"human_{gen.name}"
             merged = self.out / "data" / "merged" / slug
-            roots = [str(self.stages["record"].output), str(gen.output / "shards" / "shard-*")]
-            cmd = [
-                str(BIN / "lerobot-edit-dataset"),
-                f"--new_repo_id=local/{slug}",
-                f"--new_root={merged}",
-                "--operation.type=merge",
-                f"--operation.repo_ids=['{HUMAN_REPO_ID}', 'local/{gen.name}']",
-                f"--operation.roots={roots}",
+            roots = [
+                self.stages["record"].output,
+                *planned_shard_roots(gen.output, self.cfg.play.num_workers),
             ]
+            cmd = merge_command(str(BIN / "lerobot-edit-dataset"), f"local/{slug}", merged, roots)
             stage = self.add(Stage(f"merge_{slug}", "merge", merged, ["record", gen.name], cmd, "merge"))
             stage.params = {"repo_id": f"local/{slug}"}
             cond = Condition(label, slug, source, hours, variant, stage.name, gen.name)

@@ -4,6 +4,7 @@ import json
 import re
 import time
 
+import numpy as np
 import pytest
 
 from lerobot_play.pipeline.config import (
@@ -107,6 +108,32 @@ def test_datasets_and_checkpoints_load_with_stock_classes(finished):
             out / "models" / "lmp" / cond / "seed0" / "checkpoints" / "last" / "pretrained_model"
         )
         assert lmp.config.latent_dim == 4
+
+
+def test_commands_sh_merge_line_runs_by_hand(finished, tmp_path):
+    """The merge line of commands.sh is a runnable stock command giving the pipeline's merged dataset."""
+    import shlex
+    import subprocess
+
+    from lerobot.datasets import LeRobotDataset
+
+    out, _, _ = finished
+    lines = (out / "commands.sh").read_text().splitlines()
+    merge = next(
+        line for line in lines if "lerobot-edit-dataset" in line and "--operation.type=merge" in line
+    )
+    argv = [a for a in shlex.split(merge) if not a.startswith("--new_root=")]
+    subprocess.run([*argv, f"--new_root={tmp_path / 'by_hand'}"], check=True, capture_output=True)
+    by_hand = LeRobotDataset("local/b", root=tmp_path / "by_hand", video_backend="pyav")
+    merged = LeRobotDataset(
+        "local/m", root=out / "data" / "merged" / "human_cloned_0.004h_4.8s", video_backend="pyav"
+    )
+    assert (by_hand.num_episodes, by_hand.num_frames) == (merged.num_episodes, merged.num_frames)
+    column = "observation.state"
+    assert np.array_equal(
+        np.stack(by_hand.hf_dataset.with_format("numpy")[column]),
+        np.stack(merged.hf_dataset.with_format("numpy")[column]),
+    )
 
 
 def _mean_from_eval_json(path) -> float:
