@@ -32,6 +32,7 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import logging
+import math
 import shutil
 import signal
 import threading
@@ -73,6 +74,9 @@ def _sealed_save(dataset) -> Iterator[None]:
       stored in parquet, so for our datasets it is an identity. Swapped under a lock, restored after.
     - The data/video file-size limits are lowered in memory so the episode opens new files (closed
       shards are then immutable and can be hard-linked); ``info.json`` is rewritten with the real limits.
+    - ``meta.get_task_index`` (a pandas lookup that ``save_episode`` makes once per *frame*, ~0.1 ms each)
+      remembers the indices it found during the call: the task table does not change between those
+      lookups (new tasks are registered before them), so the answers are the same.
     """
     from lerobot.datasets import dataset_writer
     from lerobot.datasets.io_utils import write_info
@@ -85,12 +89,29 @@ def _sealed_save(dataset) -> Iterator[None]:
         if not has_images:
             dataset_writer.embed_images = lambda ds: ds
         info.data_files_size_in_mb = info.video_files_size_in_mb = _TINY_FILE_SIZE_MB
+        dataset.meta.get_task_index = _remembering(dataset.meta.get_task_index)  # instance attribute
         try:
             yield
         finally:
+            del dataset.meta.get_task_index  # back to the class's method
             dataset_writer.embed_images = original_embed
             info.data_files_size_in_mb, info.video_files_size_in_mb = limits
     write_info(info, dataset.meta.root)
+
+
+def _remembering(lookup):
+    """``lookup`` that remembers the indices it found (not the misses: a task may be added after one)."""
+    found: dict = {}
+
+    def get(task):
+        index = found.get(task)
+        if index is None:
+            index = found[task] = lookup(task)
+            if index is None:
+                del found[task]
+        return index
+
+    return get
 
 
 class PlayDatasetWriter:
@@ -133,6 +154,9 @@ class PlayDatasetWriter:
         self.fps = fps
         self.features = play_features(tuple(camera_names), image_size)
         self.camera_names = tuple(camera_names)
+        # Frames without images are buffered here and handed to LeRobot once per episode: the same
+        # dataset bits (tests/datasets/test_writer_fast_path.py) at a fraction of the per-frame cost.
+        self._buffered = not self.camera_names
         self._live = self.root.with_name(f".{self.root.name}.live")
         self._next = self.root.with_name(f".{self.root.name}.next")
         self._lock_file = self._acquire_lock()
@@ -250,7 +274,12 @@ class PlayDatasetWriter:
             raise ValueError(f"source={source!r} is not one of {F.SOURCES}")
         if self.pending_frames:
             raise RuntimeError("start_episode() called with unsaved frames; save or discard them first")
-        self._episode = {"seed": np.array([int(seed)], dtype=np.int64), "source": source, "frames": 0}
+        self._episode = {
+            "seed": np.array([int(seed)], dtype=np.int64),
+            "source": source,
+            "frames": 0,
+            "rows": _FrameRows() if self._buffered else None,
+        }
 
     def add_frame(
         self,
@@ -259,29 +288,37 @@ class PlayDatasetWriter:
         action: np.ndarray,
         images: dict[str, np.ndarray] | None = None,
     ) -> None:
-        """Append one 30 Hz frame (the observation and the action taken from it) to the episode."""
-        if self._episode is None:
+        """Append one 30 Hz frame (the observation and the action taken from it) to the episode.
+
+        Raises:
+            ValueError: a vector of the wrong size or with NaN/inf, or the wrong cameras (naming the field).
+        """
+        episode = self._episode
+        if episode is None:
             raise RuntimeError("add_frame() before start_episode()")
-        frame = {
-            F.OBS_STATE: _vector(state, F.STATE_DIM, "state"),
-            F.OBS_ENV_STATE: _vector(environment_state, F.ENV_DIM, "environment_state"),
-            F.ACTION: _vector(action, F.ACTION_DIM, "action"),
-            F.SOURCE_KEY: self._episode["source"],
-            EPISODE_SEED_KEY: self._episode["seed"],
-            PRODUCER_KEY: self.producer,
-            "task": PLAY_TASK,
-        }
         images = images or {}
         if set(images) != set(self.camera_names):
             raise ValueError(f"images has cameras {sorted(images)}, expected {sorted(self.camera_names)}")
-        for cam, img in images.items():
-            frame[F.OBS_IMAGES_PREFIX + cam] = img
-        self._dataset.add_frame(frame)
-        self._episode["frames"] += 1
+        if not self._buffered:  # LeRobot's per-frame path (its image writer needs it for cameras)
+            frame = {
+                F.OBS_STATE: _vector(state, F.STATE_DIM, "state"),
+                F.OBS_ENV_STATE: _vector(environment_state, F.ENV_DIM, "environment_state"),
+                F.ACTION: _vector(action, F.ACTION_DIM, "action"),
+                F.SOURCE_KEY: episode["source"],
+                EPISODE_SEED_KEY: episode["seed"],
+                PRODUCER_KEY: self.producer,
+                "task": PLAY_TASK,
+            }
+            for cam, img in images.items():
+                frame[F.OBS_IMAGES_PREFIX + cam] = img
+            self._dataset.add_frame(frame)
+        else:
+            episode["rows"].append(state, environment_state, action)
+        episode["frames"] += 1
 
     def discard_episode(self) -> None:
         """Drop the frames of the current episode (nothing on disk changes)."""
-        if self._dataset.has_pending_frames():
+        if self._dataset is not None and self._dataset.has_pending_frames():
             self._dataset.clear_episode_buffer()
         self._episode = None
 
@@ -295,12 +332,34 @@ class PlayDatasetWriter:
             raise RuntimeError("save_episode() with no frames; call start_episode() and add_frame() first")
         with _deferred_sigint():  # Ctrl-C during a commit takes effect right after it
             with _sealed_save(self._dataset):
-                self._dataset.save_episode()
+                rows = self._episode["rows"]
+                self._dataset.save_episode(None if rows is None else self._episode_data(rows))
             self._dataset.writer.close_writer()  # data shard footer
             self._dataset.meta._close_writer()  # episodes-metadata shard footer (no public API for it)
             self._episode = None
             self._publish()
         return self.num_episodes
+
+    def _episode_data(self, rows: _FrameRows) -> dict:
+        """The episode as LeRobot's per-frame ``add_frame`` would have buffered it (same values, same
+        types: ``save_episode`` stacks each column), built once from the frame rows."""
+        n, meta, episode = rows.n, self._dataset.meta, self._episode
+        # the keys in the order of LeRobot's own buffer
+        data: dict = {"size": n, "task": [PLAY_TASK] * n, **{key: [] for key in meta.features}}
+        data.update(
+            {
+                "episode_index": meta.total_episodes,
+                "frame_index": list(range(n)),
+                "timestamp": [i / meta.fps for i in range(n)],
+                F.OBS_STATE: rows.block(0, F.STATE_DIM),
+                F.OBS_ENV_STATE: rows.block(F.STATE_DIM, F.ENV_DIM),
+                F.ACTION: rows.block(F.STATE_DIM + F.ENV_DIM, F.ACTION_DIM),
+                F.SOURCE_KEY: [episode["source"]] * n,
+                EPISODE_SEED_KEY: [episode["seed"]] * n,
+                PRODUCER_KEY: [self.producer] * n,
+            }
+        )
+        return data
 
     def _publish(self) -> None:
         snapshot_tree(self._live, self._next, _PUBLISHED_PARTS, _IMMUTABLE_PREFIXES)
@@ -339,6 +398,40 @@ def _deferred_sigint() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
     if received and callable(previous):
         previous(signal.SIGINT, None)
+
+
+class _FrameRows:
+    """The float32 frames of one episode (state | environment_state | action per row), in a growing
+    buffer: one row copy and one finiteness check per frame instead of LeRobot's per-frame dict path."""
+
+    _DIMS = (("state", F.STATE_DIM), ("environment_state", F.ENV_DIM), ("action", F.ACTION_DIM))
+    _WIDTH = F.STATE_DIM + F.ENV_DIM + F.ACTION_DIM
+
+    def __init__(self, capacity: int = 2048) -> None:
+        self._buf = np.empty((capacity, self._WIDTH), dtype=np.float32)
+        self.n = 0
+
+    def append(self, *vectors) -> None:
+        if self.n == len(self._buf):
+            self._buf = np.concatenate([self._buf, np.empty_like(self._buf)])
+        row, start = self._buf[self.n], 0
+        for value, (field, dim) in zip(vectors, self._DIMS, strict=True):
+            if getattr(value, "shape", None) == (dim,):
+                row[start : start + dim] = value  # the same float32 cast as np.asarray(value, np.float32)
+            else:
+                row[start : start + dim] = _vector(value, dim, field)
+            start += dim
+        # float64 sum of float32 values cannot overflow: it is finite iff every entry is
+        if not math.isfinite(row.sum(dtype=np.float64)):
+            start = 0
+            for field, dim in self._DIMS:
+                _vector(row[start : start + dim], dim, field)  # raises naming the field
+                start += dim
+        self.n += 1
+
+    def block(self, start: int, dim: int) -> np.ndarray:
+        """Columns ``start:start+dim`` of the frames so far, (n, dim) float32."""
+        return self._buf[: self.n, start : start + dim]
 
 
 def _vector(value, dim: int, field: str) -> np.ndarray:
