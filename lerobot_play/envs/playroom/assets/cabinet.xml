@@ -19,4 +19,11 @@ with a vertical bar handle the closed fingers can push sideways. -->
       <site name="door/handle_site" pos="-0.065 0 0.04" size="0.005" group="4"/>
     </body>
   </worldbody>
+  <contact>
+    <!-- the door never touches the static scene: it only slides along y, and its panel and handles keep
+    >= 5 mm from every world geom in x and z at any door position (even far outside the joint range;
+    tests/envs/test_contact_exclusions.py sweeps it). Excluding the pair saves the box-box tests against
+    the desk top and cabinet every physics step and cannot change the dynamics. -->
+    <exclude body1="world" body2="door"/>
+  </contact>
 </mujoco>

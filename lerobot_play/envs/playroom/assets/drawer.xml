@@ -1,6 +1,9 @@
 <!-- The drawer under the right edge of the desk top. It slides out towards -y (the robot's right) on
 "drawer/joint" (metres, 0 = closed, 0.15 = fully open). Open tray: floor, back and side walls and a front
-panel with a bar handle standing 0.04 m off the panel: the closed fingers fit in the gap to pull or push. -->
+panel with a bar handle standing 0.04 m off the panel: the closed fingers fit in the gap to pull or push.
+The drawer keeps its contacts with the world (no <exclude>): at the closed stop the panel is only 2 mm
+from the desk top's front edge, and a hard push past the soft joint limit (~100 N, within the arm's
+reach) closes that gap, so an exclusion could change the dynamics. -->
 <mujoco model="drawer">
   <worldbody>
     <body name="drawer" pos="0.28 -0.362 0">
