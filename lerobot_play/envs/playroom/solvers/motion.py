@@ -17,6 +17,7 @@ Ornstein-Uhlenbeck tremor (``tremor`` > 0) makes the motion human-like for the p
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Generator
 
 import numpy as np
@@ -50,6 +51,13 @@ LEVEL_RATE = 0.9
 starts (or gets knocked) slightly tilted, and a tilted hand wedges on the block when pushing."""
 TREMOR_TAU_S = 0.25
 """Correlation time of the optional tremor (s)."""
+
+_clip = np._core.umath.clip
+"""The ufunc ``np.clip`` ends in, without its Python wrappers (~10 us a call): the same results."""
+_EYE3 = np.eye(3)
+_EYE3.flags.writeable = False
+_TREMOR_DECAY = 1.0 - DT / TREMOR_TAU_S
+_TREMOR_SCALE = np.sqrt(2.0 * (DT / TREMOR_TAU_S))
 
 Action = np.ndarray
 Motion = Generator[Action, None, bool]
@@ -133,14 +141,14 @@ class Mover:
     def mirror(self, action: np.ndarray) -> Action:
         """Clip ``action`` to the bounds and update the target mirror as the controller will; returns the
         clipped float32 action. Also for actions produced by another mover (a task solver's)."""
-        action = np.clip(np.asarray(action, dtype=np.float32), F.ACTION_LOW, F.ACTION_HIGH)
+        action = _clip(np.asarray(action, dtype=np.float32), F.ACTION_LOW, F.ACTION_HIGH)
         self._mirror_rotation(action[3:6].astype(np.float64))
-        t = np.clip(self.target + action[0:3], layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
-        self.target = np.clip(t, self.ee - controller.MAX_POS_LEAD, self.ee + controller.MAX_POS_LEAD)
+        t = _clip(self.target + action[0:3], layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
+        self.target = _clip(t, self.ee - controller.MAX_POS_LEAD, self.ee + controller.MAX_POS_LEAD)
         self.yaw = wrap_angle(self.yaw + float(action[5]))
         lead = controller.MAX_FINGER_LEAD
-        f = np.clip(self.finger_target + action[6:8], self.fingers_now - lead, self.fingers_now + lead)
-        self.finger_target = np.clip(f, *layout.FINGER_RANGE)
+        f = _clip(self.finger_target + action[6:8], self.fingers_now - lead, self.fingers_now + lead)
+        self.finger_target = _clip(f, *layout.FINGER_RANGE)
         return action
 
     def _level(self) -> np.ndarray:
@@ -151,7 +159,7 @@ class Mover:
         level = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         rotvec = _log_rotation(level @ r.T)
         rotvec[2] = 0.0  # yaw is commanded separately
-        norm = float(np.linalg.norm(rotvec))
+        norm = _norm(rotvec)
         limit = LEVEL_RATE * DT
         return rotvec * (limit / norm) if norm > limit else rotvec
 
@@ -160,7 +168,7 @@ class Mover:
         controller does (in the home-relative frame, where world-frame increments act the same way)."""
         self.rot_target = _exp_rotation(rotvec) @ self.rot_target
         err = _log_rotation(self.rot_now.T @ self.rot_target)
-        angle = float(np.linalg.norm(err))
+        angle = _norm(err)
         if angle > controller.MAX_ROT_LEAD:
             self.rot_target = self.rot_now @ _exp_rotation(err * (controller.MAX_ROT_LEAD / angle))
 
@@ -171,16 +179,13 @@ class Mover:
     def _tremor(self) -> np.ndarray:
         if self.tremor == 0.0:
             return self._noise
-        theta = DT / TREMOR_TAU_S
-        self._noise = self._noise * (1.0 - theta) + self.tremor * np.sqrt(
-            2.0 * theta
-        ) * self.rng.standard_normal(3)
+        self._noise = self._noise * _TREMOR_DECAY + self.tremor * _TREMOR_SCALE * self.rng.standard_normal(3)
         return self._noise
 
     def _finger_step(self, goal: float | None, rate: float) -> np.ndarray | None:
         if goal is None:
             return None
-        return np.clip(goal - self.finger_target, -rate * DT, rate * DT)
+        return _clip(goal - self.finger_target, -rate * DT, rate * DT)
 
     def _yaw_step(self, goal: float | None, rate: float) -> float:
         if goal is None:
@@ -217,20 +222,20 @@ class Mover:
             if until is not None and until():
                 return True
             err = goal - self.target
-            dist = float(np.linalg.norm(err))
+            dist = _norm(err)
             yaw_err = 0.0 if yaw is None else abs(wrap_angle(yaw - self.ee_yaw))
-            if float(np.linalg.norm(goal - self.ee)) < tol and yaw_err < yaw_tol:
+            if _norm(goal - self.ee) < tol and yaw_err < yaw_tol:
                 return True
             history.append((self.ee, yaw_err))
             commanded = dist < 1e-4 and (yaw is None or abs(wrap_angle(yaw - self.yaw)) < 1e-3)
             if stall and commanded and len(history) > STALL_STEPS:
                 old_ee, old_yaw_err = history[-1 - STALL_STEPS]
-                still = float(np.linalg.norm(self.ee - old_ee)) < STALL_DIST
+                still = _norm(self.ee - old_ee) < STALL_DIST
                 if (
                     still and old_yaw_err - yaw_err < YAW_STALL
                 ):  # blocked by contact, or the wrist is at its limit
                     return False
-            v = min(speed, v + accel * DT, float(np.sqrt(2.0 * accel * dist)))
+            v = min(speed, v + accel * DT, math.sqrt(2.0 * accel * dist))
             step = min(v * DT, dist)
             d_pos = err * (step / dist) if dist > 1e-9 else np.zeros(3)
             yield self.emit(d_pos, self._yaw_step(yaw, yaw_rate), self._finger_step(fingers, finger_rate))
@@ -277,21 +282,32 @@ class Mover:
         return False
 
 
+# Written for speed (they run several times per control step) with the exact float operations of the
+# plain numpy forms (recorded play must stay bit-identical): norms as sqrt(v.dot(v)) (what
+# np.linalg.norm computes), the trace summed left to right (as np.trace does), numpy's sin/cos/arccos.
+
+
+def _norm(v: np.ndarray) -> float:
+    """``float(np.linalg.norm(v))`` of a float64 vector, without its Python overhead."""
+    return math.sqrt(v.dot(v))
+
+
 def _exp_rotation(rotvec: np.ndarray) -> np.ndarray:
     """Rotation matrix of a rotation vector (Rodrigues)."""
-    angle = float(np.linalg.norm(rotvec))
+    angle = _norm(rotvec)
     if angle < 1e-12:
         return np.eye(3)
-    k = rotvec / angle
-    kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + np.sin(angle) * kx + (1.0 - np.cos(angle)) * (kx @ kx)
+    k0, k1, k2 = (rotvec / angle).tolist()
+    kx = np.array([[0.0, -k2, k1], [k2, 0.0, -k0], [-k1, k0, 0.0]])
+    return _EYE3 + np.sin(angle) * kx + (1.0 - np.cos(angle)) * (kx @ kx)
 
 
 def _log_rotation(r: np.ndarray) -> np.ndarray:
     """Rotation vector of a rotation matrix (angles below pi)."""
-    cos = min(1.0, max(-1.0, 0.5 * (float(np.trace(r)) - 1.0)))
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()
+    cos = min(1.0, max(-1.0, 0.5 * ((r00 + r11 + r22) - 1.0)))
     angle = float(np.arccos(cos))
-    axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    axis = np.array([r21 - r12, r02 - r20, r10 - r01])
     if angle < 1e-9:
         return 0.5 * axis
     return axis * (angle / (2.0 * np.sin(angle)))
