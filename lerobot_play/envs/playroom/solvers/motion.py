@@ -56,6 +56,7 @@ _clip = np._core.umath.clip
 """The ufunc ``np.clip`` ends in, without its Python wrappers (~10 us a call): the same results."""
 _EYE3 = np.eye(3)
 _EYE3.flags.writeable = False
+_WS_LO, _WS_HI = layout.WORKSPACE_LOW.tolist(), layout.WORKSPACE_HIGH.tolist()
 _TREMOR_DECAY = 1.0 - DT / TREMOR_TAU_S
 _TREMOR_SCALE = np.sqrt(2.0 * (DT / TREMOR_TAU_S))
 
@@ -127,8 +128,28 @@ class Mover:
         ``d_rot`` (a world-frame rotation increment, rad) replaces the levelling and ``d_yaw``: used to
         tilt the hand on purpose (see :attr:`levelling`).
         """
+        # the float operations of: action = zeros(8, float32); action[0:3] = d_pos + tremor;
+        # action[3:6] = d_rot or level + [0, 0, d_yaw]; action[6:8] = d_fingers (in Python floats)
+        d_pos = np.asarray(d_pos, dtype=np.float64)
+        if d_pos.shape != (3,) or (d_rot is not None and np.shape(d_rot) != (3,)):
+            return self._emit_broadcast(d_pos, d_yaw, d_fingers, d_rot)
+        if d_fingers is not None and np.shape(d_fingers) != (2,):
+            return self._emit_broadcast(d_pos, d_yaw, d_fingers, d_rot)
+        n0, n1, n2 = self._tremor().tolist()
+        p0, p1, p2 = d_pos.tolist()
+        values = [p0 + n0, p1 + n1, p2 + n2]
+        if d_rot is not None:
+            values += np.asarray(d_rot, dtype=np.float64).tolist()
+        else:
+            l0, l1, l2 = self._level_values() if self.levelling else (0.0, 0.0, 0.0)
+            values += (l0 + 0.0, l1 + 0.0, l2 + float(d_yaw))
+        values += (0.0, 0.0) if d_fingers is None else np.asarray(d_fingers, dtype=np.float64).tolist()
+        return self.mirror(np.array(values, dtype=np.float32))
+
+    def _emit_broadcast(self, d_pos, d_yaw, d_fingers, d_rot) -> Action:
+        """:meth:`emit` for deltas that broadcast (e.g. a scalar finger delta), in numpy."""
         action = np.zeros(F.ACTION_DIM, dtype=np.float32)
-        action[0:3] = np.asarray(d_pos) + self._tremor()
+        action[0:3] = d_pos + self._tremor()
         if d_rot is not None:
             action[3:6] = d_rot
         else:
@@ -143,31 +164,47 @@ class Mover:
         clipped float32 action. Also for actions produced by another mover (a task solver's)."""
         action = _clip(np.asarray(action, dtype=np.float32), F.ACTION_LOW, F.ACTION_HIGH)
         self._mirror_rotation(action[3:6].astype(np.float64))
-        t = _clip(self.target + action[0:3], layout.WORKSPACE_LOW, layout.WORKSPACE_HIGH)
-        self.target = _clip(t, self.ee - controller.MAX_POS_LEAD, self.ee + controller.MAX_POS_LEAD)
-        self.yaw = wrap_angle(self.yaw + float(action[5]))
-        lead = controller.MAX_FINGER_LEAD
-        f = _clip(self.finger_target + action[6:8], self.fingers_now - lead, self.fingers_now + lead)
-        self.finger_target = _clip(f, *layout.FINGER_RANGE)
+        # clip(clip(target + a, workspace), ee -/+ lead) and the same for the fingers, in Python floats
+        a = action.tolist()
+        t, ee, lead = self.target.tolist(), self.ee.tolist(), controller.MAX_POS_LEAD
+        for i in range(3):
+            v = t[i] + a[i]
+            v = _clamp(v, _WS_LO[i], _WS_HI[i])
+            t[i] = _clamp(v, ee[i] - lead, ee[i] + lead)
+        self.target = np.array(t)
+        self.yaw = wrap_angle(self.yaw + a[5])
+        f, now, lead = self.finger_target.tolist(), self.fingers_now.tolist(), controller.MAX_FINGER_LEAD
+        f_lo, f_hi = layout.FINGER_RANGE
+        for i in range(2):
+            v = _clamp(f[i] + a[6 + i], now[i] - lead, now[i] + lead)
+            f[i] = _clamp(v, f_lo, f_hi)
+        self.finger_target = np.array(f)
         return action
 
     def _level(self) -> np.ndarray:
         """World-frame rotation increment that turns the orientation target towards level (same yaw)."""
+        return np.array(self._level_values())
+
+    def _level_values(self) -> list[float]:
+        """:meth:`_level` as three Python floats."""
         r = self.rot_target
         yaw = float(np.arctan2(r[1, 0], r[0, 0]))
         c, s = np.cos(yaw), np.sin(yaw)
-        level = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        rotvec = _log_rotation(level @ r.T)
-        rotvec[2] = 0.0  # yaw is commanded separately
-        norm = _norm(rotvec)
+        level = np.array([c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]).reshape(3, 3)
+        x, y, _ = _log_rotation_values(level @ r.T)  # its z (yaw) is commanded separately: 0
+        norm = _norm(np.array([x, y, 0.0]))
         limit = LEVEL_RATE * DT
-        return rotvec * (limit / norm) if norm > limit else rotvec
+        if norm > limit:
+            scale = limit / norm
+            return [x * scale, y * scale, 0.0 * scale]
+        return [x, y, 0.0]
 
     def _mirror_rotation(self, rotvec: np.ndarray) -> None:
         """Apply a world-frame increment to the target and leash it to the actual orientation, as the
         controller does (in the home-relative frame, where world-frame increments act the same way)."""
-        self.rot_target = _exp_rotation(rotvec) @ self.rot_target
-        err = _log_rotation(self.rot_now.T @ self.rot_target)
+        if _norm(rotvec) >= 1e-12 or not _identity_product_exact(self.rot_target):
+            self.rot_target = _exp_rotation(rotvec) @ self.rot_target
+        err = np.array(_log_rotation_values(self.rot_now.T @ self.rot_target))
         angle = _norm(err)
         if angle > controller.MAX_ROT_LEAD:
             self.rot_target = self.rot_now @ _exp_rotation(err * (controller.MAX_ROT_LEAD / angle))
@@ -179,7 +216,12 @@ class Mover:
     def _tremor(self) -> np.ndarray:
         if self.tremor == 0.0:
             return self._noise
-        self._noise = self._noise * _TREMOR_DECAY + self.tremor * _TREMOR_SCALE * self.rng.standard_normal(3)
+        gain = float(self.tremor * _TREMOR_SCALE)
+        z0, z1, z2 = self.rng.standard_normal(3).tolist()
+        n0, n1, n2 = self._noise.tolist()  # noise * decay + gain * z, elementwise
+        self._noise = np.array(
+            [n0 * _TREMOR_DECAY + gain * z0, n1 * _TREMOR_DECAY + gain * z1, n2 * _TREMOR_DECAY + gain * z2]
+        )
         return self._noise
 
     def _finger_step(self, goal: float | None, rate: float) -> np.ndarray | None:
@@ -190,7 +232,7 @@ class Mover:
     def _yaw_step(self, goal: float | None, rate: float) -> float:
         if goal is None:
             return 0.0
-        return float(np.clip(wrap_angle(goal - self.yaw), -rate * DT, rate * DT))
+        return float(_clamp(wrap_angle(goal - self.yaw), -rate * DT, rate * DT))
 
     # ------------------------------------------------------------------ primitives
     def move_to(
@@ -302,12 +344,33 @@ def _exp_rotation(rotvec: np.ndarray) -> np.ndarray:
     return _EYE3 + np.sin(angle) * kx + (1.0 - np.cos(angle)) * (kx @ kx)
 
 
+def _clamp(x: float, lo: float, hi: float) -> float:
+    """``np.clip`` of one float: min(max(x, lo), hi) with numpy's tie rule (the bound wins when equal)."""
+    x = x if x > lo else lo
+    return x if x < hi else hi
+
+
+def _identity_product_exact(r: np.ndarray) -> bool:
+    """Whether ``np.eye(3) @ r`` is bitwise ``r``: the products 1*x and 0*y are exact and adding signed
+    zeros to x changes nothing, unless x is -0.0 (or r has inf/NaN)."""
+    for v in r.ravel().tolist():
+        if not math.isfinite(v) or (v == 0.0 and math.copysign(1.0, v) < 0.0):
+            return False
+    return True
+
+
 def _log_rotation(r: np.ndarray) -> np.ndarray:
     """Rotation vector of a rotation matrix (angles below pi)."""
+    return np.array(_log_rotation_values(r))
+
+
+def _log_rotation_values(r: np.ndarray) -> list[float]:
+    """:func:`_log_rotation` as three Python floats."""
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()
     cos = min(1.0, max(-1.0, 0.5 * ((r00 + r11 + r22) - 1.0)))
     angle = float(np.arccos(cos))
-    axis = np.array([r21 - r12, r02 - r20, r10 - r01])
+    x, y, z = r21 - r12, r02 - r20, r10 - r01
     if angle < 1e-9:
-        return 0.5 * axis
-    return axis * (angle / (2.0 * np.sin(angle)))
+        return [0.5 * x, 0.5 * y, 0.5 * z]
+    scale = angle / (2.0 * np.sin(angle))
+    return [x * scale, y * scale, z * scale]
