@@ -147,7 +147,16 @@ def test_ctrl_c_keeps_every_completed_episode(tmp_path):
         time.sleep(0.2)
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
-    out, _ = proc.communicate(timeout=60)
+    try:
+        out, _ = proc.communicate(timeout=180)  # ~1-2 s normally; generous for a fresh venv on a loaded box
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGINT)  # a second Ctrl-C, then give up with what it printed
+        try:
+            out, _ = proc.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            out, _ = proc.communicate()
+        raise AssertionError(f"record did not exit within 180 s of Ctrl-C; its output:\n{out}") from None
     assert proc.returncode == 0 and "interrupted" in out, out
     kept = int(out.split("dropped; ")[1].split()[0])
     assert kept >= 1 and _load(root).num_episodes == kept  # what it reports is exactly what is on disk
