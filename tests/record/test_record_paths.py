@@ -141,14 +141,22 @@ def test_ctrl_c_keeps_every_completed_episode(tmp_path):
         "--minutes=30",
         "--episode_seconds=1",
     ]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    # A command started in the background by a non-interactive shell (`cmd &`, as CI runners may) inherits
+    # SIGINT ignored, and then Python installs no KeyboardInterrupt handler: give the child the default.
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     deadline = time.monotonic() + 120
     while not (root / "meta" / "info.json").exists() and time.monotonic() < deadline:
         time.sleep(0.2)
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
     try:
-        out, _ = proc.communicate(timeout=180)  # ~1-2 s normally; generous for a fresh venv on a loaded box
+        out, _ = proc.communicate(timeout=180)  # ~1-2 s normally
     except subprocess.TimeoutExpired:
         proc.send_signal(signal.SIGINT)  # a second Ctrl-C, then give up with what it printed
         try:
