@@ -14,8 +14,7 @@ from lerobot.configs import NormalizationMode
 
 from lerobot_play.policies.common.discretized_logistic import SELECTION_MODES
 from lerobot_play.policies.common.goals import GOAL_SPACES, goal_dim
-from lerobot_play.policies.common.play_config import DTYPES, PlayPolicyConfig, default_normalization
-from lerobot_play.policies.common.precision import resolve_dtype
+from lerobot_play.policies.common.play_config import PlayPolicyConfig, default_normalization
 from lerobot_play.policies.common.recurrent import RNN_TYPES
 
 
@@ -91,8 +90,7 @@ class GoalConditionedConfig(PlayPolicyConfig):
         self._check_choice("goal_space", self.goal_space, GOAL_SPACES)
         self._check_choice("rnn_type", self.rnn_type, RNN_TYPES)
         self._check_choice("action_selection", self.action_selection, SELECTION_MODES)
-        self._check_choice("dtype", self.dtype, DTYPES)
-        self.dtype = resolve_dtype(type(self).__name__, self.dtype, self.device)
+        self._check_dtype()
         positive_ints = (
             "decoder_num_layers",
             "decoder_hidden_size",

@@ -42,8 +42,8 @@ def resolve_dtype(config_name: str, dtype: str, device: str | None) -> str:
     if autocast_supported(device_type, dtype):
         return dtype
     logger.warning(
-        "%s.dtype=%r is not supported on this %s (its oneDNN has no %s recurrent kernels, e.g. no AVX-512 "
-        "BF16/AMX); training in float32 instead.",
+        "%s.dtype=%r is not supported on this %s (a probe LSTM/GRU step under %s autocast failed, e.g. a CPU "
+        "without AVX-512 BF16/AMX); training in float32 instead.",
         config_name,
         dtype,
         device_type,

@@ -12,8 +12,7 @@ from dataclasses import dataclass, field
 from lerobot.configs import NormalizationMode, PreTrainedConfig
 
 from lerobot_play.policies.common.discretized_logistic import SELECTION_MODES
-from lerobot_play.policies.common.play_config import DTYPES, PlayPolicyConfig, default_normalization
-from lerobot_play.policies.common.precision import resolve_dtype
+from lerobot_play.policies.common.play_config import PlayPolicyConfig, default_normalization
 from lerobot_play.policies.common.recurrent import RNN_TYPES
 
 
@@ -85,8 +84,7 @@ class PlayBCConfig(PlayPolicyConfig):
         super().__post_init__()
         self._check_choice("rnn_type", self.rnn_type, RNN_TYPES)
         self._check_choice("action_selection", self.action_selection, SELECTION_MODES)
-        self._check_choice("dtype", self.dtype, DTYPES)
-        self.dtype = resolve_dtype(type(self).__name__, self.dtype, self.device)
+        self._check_dtype()
         for name in ("rnn_num_layers", "rnn_hidden_size", "num_mixture_components", "window_min_length"):
             if getattr(self, name) < 1:
                 raise ValueError(f"PlayBCConfig.{name} must be >= 1, got {getattr(self, name)}")
