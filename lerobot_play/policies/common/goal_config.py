@@ -123,11 +123,6 @@ class GoalConditionedConfig(PlayPolicyConfig):
             raise ValueError(f"{type(self).__name__}.{name} must be {expected}, got {getattr(self, name)!r}")
 
     @property
-    def state_dim(self) -> int:
-        """Width of the concatenated state input (19)."""
-        return sum(self.state_dims.values())
-
-    @property
     def goal_dim(self) -> int:
         """Width of the goal input (19 or 11)."""
         return goal_dim(self.goal_space)

@@ -27,6 +27,7 @@ from lerobot_play.policies.common.discretized_logistic import (
 from lerobot_play.policies.common.goal_config import GoalConditionedConfig
 from lerobot_play.policies.common.goals import hindsight_goal, last_real_step, select_goal_dims
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
+from lerobot_play.policies.common.state_delta import PreviousState, StateDelta
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
 
@@ -40,17 +41,26 @@ class TrainingWindows:
         actions: (B, T, A) actions.
         goal: (B, G) the state (goal-space dims) at each window's last real step.
         is_pad: (B, T) bool, True on padded slots (never in the loss).
+        previous: (B, 19) the state before each window's first step in its episode (its first state
+            where the window starts the episode, or where no earlier frame is known).
     """
 
     states: Tensor
     actions: Tensor
     goal: Tensor
     is_pad: Tensor
+    previous: Tensor
 
     @property
     def lengths(self) -> Tensor:
         """(B,) number of real steps of each window."""
         return (~self.is_pad).sum(dim=1)
+
+    def to(self, device: torch.device) -> TrainingWindows:
+        """The same windows on ``device``."""
+        return TrainingWindows(
+            *(t.to(device) for t in (self.states, self.actions, self.goal, self.is_pad, self.previous))
+        )
 
 
 def state_input(config: GoalConditionedConfig, batch: dict[str, Tensor], window: bool) -> Tensor:
@@ -97,7 +107,9 @@ def windows_from_batch(config: GoalConditionedConfig, batch: dict[str, Tensor]) 
     is_pad = is_pad.to(actions.device, torch.bool)
     states = state_input(config, batch, window=True)  # (B, T, 19)
     goal = select_goal_dims(last_real_step(states, is_pad), config.goal_space)  # (B, G)
-    return TrainingWindows(states=states, actions=actions.float(), goal=goal, is_pad=is_pad)
+    return TrainingWindows(
+        states=states, actions=actions.float(), goal=goal, is_pad=is_pad, previous=states[:, 0]
+    )
 
 
 class GoalWindowSource:
@@ -113,6 +125,11 @@ class GoalWindowSource:
         self.config = config
         self.table = load_frame_table(config, dataset_meta, dataset_stats)
 
+    def fit_state_delta(self, decoder: GoalConditionedDecoder) -> None:
+        """Fit the decoder's state-change scale to this training set (no-op without ``state_delta_input``)."""
+        if decoder.delta is not None:
+            decoder.delta.fit(self.table.within_episode_differences(self.config.state_keys))
+
     def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
         """Windows starting at the batch's frames ``index`` (B,), each relabelled with its last real state."""
         if INDEX_KEY not in batch:
@@ -122,7 +139,10 @@ class GoalWindowSource:
         check_table_matches(cfg.type, batch, {key: value[:, 0] for key, value in win.values.items()})
         states = state_input(cfg, win.values, window=True)  # (B, T, 19)
         goal = hindsight_goal(win.last, cfg.goal_space).clamp(-cfg.input_clip, cfg.input_clip)  # (B, G)
-        return TrainingWindows(states=states, actions=win.values[ACTION], goal=goal, is_pad=win.is_pad)
+        previous = state_input(cfg, win.previous, window=False)  # (B, 19)
+        return TrainingWindows(
+            states=states, actions=win.values[ACTION], goal=goal, is_pad=win.is_pad, previous=previous
+        )
 
 
 def masked_action_nll(
@@ -147,6 +167,8 @@ def masked_action_nll(
 class GoalConditionedDecoder(nn.Module):
     """pi(a_t | s_t, s_g, z): a recurrent core over ``[s_t, s_g, z]`` and a discretized-logistic head.
 
+    With ``state_delta_input`` the core reads ``[s_t, s_g, z, delta_t]`` and the head ``[h_t, delta_t]``.
+
     Args:
         config: decoder sizes, goal space and action head settings.
         latent_dim: width of the plan ``z`` (0: no plan, GCBC).
@@ -155,12 +177,14 @@ class GoalConditionedDecoder(nn.Module):
     def __init__(self, config: GoalConditionedConfig, latent_dim: int = 0) -> None:
         super().__init__()
         self.latent_dim = latent_dim
-        input_size = config.state_dim + config.goal_dim + latent_dim
+        delta_dim = config.state_delta_dim
+        self.delta = StateDelta(config.state_dim, config.input_clip) if delta_dim else None
+        input_size = config.state_dim + config.goal_dim + latent_dim + delta_dim
         self.core = RecurrentCore(
             input_size, config.decoder_hidden_size, config.decoder_num_layers, config.rnn_type
         )
         self.head = DiscretizedLogisticHead(
-            config.decoder_hidden_size,
+            config.decoder_hidden_size + delta_dim,
             config.action_dim,
             config.num_mixture_components,
             num_bins=config.num_action_bins,
@@ -178,14 +202,43 @@ class GoalConditionedDecoder(nn.Module):
             extra = [e.unsqueeze(1).expand(-1, states.shape[1], -1) for e in extra]  # (B, T, *)
         return torch.cat([states, *extra], dim=-1)  # (B, [T,] S + G + Z)
 
-    def forward(self, states: Tensor, goal: Tensor, z: Tensor | None = None) -> DiscretizedLogisticMixture:
-        """Teacher-forced over a window from a zero state: states (B, T, S), goal (B, G), z (B, Z)."""
-        features, _ = self.core(self._inputs(states, goal, z))  # (B, T, H)
-        return self.head(features)  # over (B, T, A)
+    def forward(
+        self, states: Tensor, goal: Tensor, z: Tensor | None = None, previous: Tensor | None = None
+    ) -> DiscretizedLogisticMixture:
+        """Teacher-forced over a window from a zero state: states (B, T, S), goal (B, G), z (B, Z).
+
+        ``previous`` (B, S) is the state before each window (``state_delta_input``; None: zero change at
+        t = 0).
+        """
+        inputs = self._inputs(states, goal, z)  # (B, T, S + G + Z)
+        if self.delta is None:
+            features, _ = self.core(inputs)  # (B, T, H)
+            return self.head(features)  # over (B, T, A)
+        delta = self.delta.window(states, states[:, 0] if previous is None else previous)  # (B, T, S)
+        features, _ = self.core(torch.cat([inputs, delta], dim=-1))  # (B, T, H)
+        return self.head(torch.cat([features, delta], dim=-1))
 
     def step(
-        self, state: Tensor, goal: Tensor, z: Tensor | None, rnn_state: RecurrentState
+        self,
+        state: Tensor,
+        goal: Tensor,
+        z: Tensor | None,
+        rnn_state: RecurrentState,
+        delta: Tensor | None = None,
     ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
-        """One acting step: state (B, S), goal (B, G), z (B, Z) -> mixture over (B, A), new RNN state."""
-        features, rnn_state = self.core.step(self._inputs(state, goal, z), rnn_state)  # (B, H)
-        return self.head(features), rnn_state
+        """One acting step: state (B, S), goal (B, G), z (B, Z), state change (B, S) -> mixture over
+        (B, A) and the new RNN state."""
+        if (delta is None) != (self.delta is None):
+            raise ValueError(
+                f"decoder built with state_delta_input={self.delta is not None} got delta={delta}"
+            )
+        inputs = self._inputs(state, goal, z)  # (B, S + G + Z)
+        if delta is None:
+            features, rnn_state = self.core.step(inputs, rnn_state)  # (B, H)
+            return self.head(features), rnn_state
+        features, rnn_state = self.core.step(torch.cat([inputs, delta], dim=-1), rnn_state)  # (B, H)
+        return self.head(torch.cat([features, delta], dim=-1)), rnn_state
+
+    def state_change(self, previous: PreviousState, state: Tensor) -> Tensor | None:
+        """Acting: the state change (B, S) for ``step`` from the remembered previous states (None if off)."""
+        return None if self.delta is None else previous.delta(self.delta, state)

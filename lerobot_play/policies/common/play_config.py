@@ -33,7 +33,17 @@ def default_normalization() -> dict[str, NormalizationMode]:
 
 @dataclass
 class PlayPolicyConfig(PreTrainedConfig):
-    """Dataset contract, presets and feature checks of a recurrent play policy over the 19-D state."""
+    """Dataset contract, presets and feature checks of a recurrent play policy over the 19-D state.
+
+    Args:
+        state_delta_input: also feed the state change ``s_t - s_{t-1}`` (scaled to unit spread on the
+            training set, zero at an episode's first frame) to the recurrent core and, through a skip
+            connection, to the action head (:mod:`lerobot_play.policies.common.state_delta`). Off in the
+            paper's configs (the paper's networks read ``s_t`` only), on in the CPU configs, whose small
+            networks and short budgets never learnt to read the motion from ``s_t`` alone.
+    """
+
+    state_delta_input: bool = False
 
     def _check_choice(self, name: str, value: str, choices: tuple[str, ...]) -> None:
         if value not in choices:
@@ -99,6 +109,16 @@ class PlayPolicyConfig(PreTrainedConfig):
     def state_dims(self) -> dict[str, int]:
         """Width of each state input (robot, environment), from the input features."""
         return {key: int(self.input_features[key].shape[0]) for key in self.state_keys}
+
+    @property
+    def state_dim(self) -> int:
+        """Width of the concatenated state input (19)."""
+        return sum(self.state_dims.values())
+
+    @property
+    def state_delta_dim(self) -> int:
+        """Width of the state-change input: the state's with ``state_delta_input``, else 0."""
+        return self.state_dim if self.state_delta_input else 0
 
     @property
     def action_dim(self) -> int:

@@ -65,12 +65,15 @@ class WindowBatch:
         is_pad: (B, T) bool, True where a slot lies past the window's length (never train on these).
         lengths: (B,) int64 number of real steps of each window (>= 1).
         last: key -> (B, D) value at the last real step of each window (e.g. a hindsight goal).
+        previous: key -> (B, D) value of the frame before each window's first step in its episode; the
+            first step's own value where the window starts its episode.
     """
 
     values: dict[str, Tensor]
     is_pad: Tensor
     lengths: Tensor
     last: dict[str, Tensor]
+    previous: dict[str, Tensor]
 
 
 class FrameTable:
@@ -177,7 +180,21 @@ class FrameTable:
         last_rows = rows + lengths - 1  # (B,)
         values = {key: col[gather] for key, col in self.columns.items()}  # (B, T, D)
         last = {key: col[last_rows] for key, col in self.columns.items()}  # (B, D)
-        return WindowBatch(values=values, is_pad=is_pad, lengths=lengths, last=last)
+        prev_rows = self.previous_rows(rows)  # (B,)
+        previous = {key: col[prev_rows] for key, col in self.columns.items()}  # (B, D)
+        return WindowBatch(values=values, is_pad=is_pad, lengths=lengths, last=last, previous=previous)
+
+    def previous_rows(self, rows: Tensor) -> Tensor:
+        """Row of the frame before each of ``rows`` (B,) in its episode; the row itself at an episode start."""
+        earlier = (rows - 1).clamp_min(0)
+        same = (rows > 0) & (self.episode_end[earlier] == self.episode_end[rows])
+        return torch.where(same, earlier, rows)
+
+    def within_episode_differences(self, keys: Sequence[str]) -> Tensor:
+        """Differences frame - previous frame (N', D) of the concatenated ``keys`` columns, inside episodes."""
+        values = torch.cat([self.columns[key] for key in keys], dim=-1)  # (N, D)
+        same_episode = (self.episode_end[1:] == self.episode_end[:-1]).to(values.device)  # (N - 1,)
+        return (values[1:] - values[:-1])[same_episode]
 
 
 def _episode_end(episode: np.ndarray, first_index: int) -> np.ndarray:

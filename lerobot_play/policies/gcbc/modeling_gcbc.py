@@ -24,6 +24,7 @@ from lerobot_play.policies.common.goal_policy import (
     windows_from_batch,
 )
 from lerobot_play.policies.common.recurrent import RecurrentState
+from lerobot_play.policies.common.state_delta import PreviousState
 from lerobot_play.policies.gcbc.configuration_gcbc import GCBCConfig
 
 
@@ -53,6 +54,9 @@ class GCBCPolicy(PreTrainedPolicy):
         self._source = (
             GoalWindowSource(config, dataset_meta, dataset_stats) if dataset_meta is not None else None
         )
+        if self._source is not None:
+            self._source.fit_state_delta(self.decoder)
+        self._previous = PreviousState()
         self.reset()
 
     @property
@@ -64,6 +68,7 @@ class GCBCPolicy(PreTrainedPolicy):
         """Forget the decoder state and the restart clock (lerobot-eval: at each rollout start)."""
         self._rnn_state: RecurrentState | None = None
         self._steps_since_restart = 0
+        self._previous.reset()
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
@@ -83,7 +88,8 @@ class GCBCPolicy(PreTrainedPolicy):
         if self._rnn_state is None or self._steps_since_restart >= self.config.replan_every:
             self._rnn_state = self.decoder.core.initial_state(state.shape[0], self.device, state.dtype)
             self._steps_since_restart = 0
-        dist, self._rnn_state = self.decoder.step(state, goal, None, self._rnn_state)
+        delta = self.decoder.state_change(self._previous, state)  # (B, 19) or None
+        dist, self._rnn_state = self.decoder.step(state, goal, None, self._rnn_state, delta)
         self._steps_since_restart += 1
         return dist.select(self.config.action_selection, self.config.temperature)  # (B, A)
 
@@ -106,7 +112,7 @@ class GCBCPolicy(PreTrainedPolicy):
         if reduction not in ("mean", "none"):
             raise ValueError(f"reduction must be 'mean' or 'none', got {reduction!r}")
         windows = self._training_windows(batch)
-        dist = self.decoder(windows.states, windows.goal)  # over (B, T, A)
+        dist = self.decoder(windows.states, windows.goal, previous=windows.previous)  # over (B, T, A)
         nll, nll_per_window = masked_action_nll(dist, windows.actions, windows.is_pad)  # (), (B,)
         info = {"nll": nll.item(), "window_len": windows.lengths.float().mean().item()}
         return (nll_per_window if reduction == "none" else nll), info
@@ -121,5 +127,4 @@ class GCBCPolicy(PreTrainedPolicy):
             )
         else:
             windows = self._source.windows(batch)
-        tensors = (windows.states, windows.actions, windows.goal, windows.is_pad)
-        return TrainingWindows(*(t.to(self.device) for t in tensors))
+        return windows.to(self.device)

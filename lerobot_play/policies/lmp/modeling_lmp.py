@@ -37,6 +37,7 @@ from lerobot_play.policies.common.goal_policy import (
     windows_from_batch,
 )
 from lerobot_play.policies.common.recurrent import RecurrentState
+from lerobot_play.policies.common.state_delta import PreviousState
 from lerobot_play.policies.lmp.configuration_lmp import LMPConfig
 from lerobot_play.policies.lmp.gaussian import DiagonalGaussian, GaussianHead
 
@@ -80,6 +81,9 @@ class LMPPolicy(PreTrainedPolicy):
         self._source = (
             GoalWindowSource(config, dataset_meta, dataset_stats) if dataset_meta is not None else None
         )
+        if self._source is not None:
+            self._source.fit_state_delta(self.model.decoder)
+        self._previous = PreviousState()
         self.reset()
 
     # ----------------------------------------------------------------------------------------- acting
@@ -89,6 +93,7 @@ class LMPPolicy(PreTrainedPolicy):
         self._rnn_state: RecurrentState | None = None
         self._plan_goal: Tensor | None = None  # (B, G) goal of the last call
         self._steps_since_plan = 0
+        self._previous.reset()
 
     def _replan_where_goal_changed(self, state: Tensor, goal: Tensor) -> None:
         """Envs whose goal differs from the last call's (a chain moved on to its next subgoal) get a fresh
@@ -132,7 +137,8 @@ class LMPPolicy(PreTrainedPolicy):
         else:
             self._replan_where_goal_changed(state, goal)
         self._plan_goal = goal.clone()  # (B, G)
-        dist, self._rnn_state = self.model.decoder.step(state, goal, self._plan, self._rnn_state)
+        delta = self.model.decoder.state_change(self._previous, state)  # (B, 19) or None
+        dist, self._rnn_state = self.model.decoder.step(state, goal, self._plan, self._rnn_state, delta)
         self._steps_since_plan += 1
         return dist.select(self.config.action_selection, self.config.temperature)  # (B, A)
 
@@ -186,16 +192,13 @@ class LMPPolicy(PreTrainedPolicy):
             )
         else:
             windows = self._source.windows(batch)
-        device = self.model.device
-        return TrainingWindows(
-            *(t.to(device) for t in (windows.states, windows.actions, windows.goal, windows.is_pad))
-        )
+        return windows.to(self.model.device)
 
     def _forward_training(self, windows: TrainingWindows) -> LMPOutputs:
         posterior = self.model.recognition(windows.states, windows.actions, windows.lengths)  # over (B, Z)
         prior = self.model.proposal(windows.states[:, 0], windows.goal)  # over (B, Z)
         z = posterior.rsample()  # (B, Z), reparameterized
-        actions = self.model.decoder(windows.states, windows.goal, z)  # over (B, T, A)
+        actions = self.model.decoder(windows.states, windows.goal, z, windows.previous)  # over (B, T, A)
         return LMPOutputs(posterior=posterior, prior=prior, z=z, actions=actions)
 
     def _compute_losses(

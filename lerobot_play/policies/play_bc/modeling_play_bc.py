@@ -27,6 +27,7 @@ from lerobot_play.policies.common.discretized_logistic import (
     DiscretizedLogisticMixture,
 )
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
+from lerobot_play.policies.common.state_delta import PreviousState, StateDelta
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY, FrameTable
 from lerobot_play.policies.play_bc.configuration_play_bc import PlayBCConfig
@@ -59,15 +60,20 @@ class PlayBCPolicy(PreTrainedPolicy):
         self._table: FrameTable | None = None  # plain attribute: never in the state_dict
         if dataset_meta is not None:
             self._table = load_frame_table(config, dataset_meta, dataset_stats)
+            if self.model.delta is not None:
+                self.model.delta.fit(self._table.within_episode_differences(config.state_keys))
         self._rnn_state: RecurrentState | None = None
+        self._previous = PreviousState()
 
     # ----------------------------------------------------------------------------------------- acting
     def reset(self) -> None:
         """Forget the recurrent state of every env (called by lerobot-eval at each rollout start)."""
         self._rnn_state = None
+        self._previous.reset()
 
     def reset_envs(self, done: Tensor) -> None:
         """Zero the recurrent state of the envs where ``done`` (B,) is True, keep the others."""
+        self._previous.reset_envs(done)
         if self._rnn_state is None:
             return
         keep = (~done.to(torch.bool)).to(self._rnn_state[0].dtype).view(1, -1, 1)  # (1, B, 1)
@@ -89,7 +95,8 @@ class PlayBCPolicy(PreTrainedPolicy):
                 f"batch size changed from {self._rnn_state[0].shape[1]} to {x.shape[0]} envs without a "
                 "reset(); call policy.reset() before acting on a new set of envs"
             )
-        dist, self._rnn_state = self.model.step(x, self._rnn_state)
+        delta = None if self.model.delta is None else self._previous.delta(self.model.delta, x)  # (B, D)
+        dist, self._rnn_state = self.model.step(x, self._rnn_state, delta)
         action = dist.select(self.config.action_selection, self.config.temperature)  # (B, A)
         return action.unsqueeze(1)
 
@@ -114,8 +121,8 @@ class PlayBCPolicy(PreTrainedPolicy):
         Returns:
             The loss (nats per step, summed over action dimensions) and logged scalars.
         """
-        inputs, actions, is_pad = self._training_windows(batch)  # (B, T, D), (B, T, A), (B, T)
-        dist = self.model(inputs)  # over (B, T, A)
+        inputs, previous, actions, is_pad = self._training_windows(batch)  # (B,T,D), (B,D), (B,T,A), (B,T)
+        dist = self.model(inputs, previous)  # over (B, T, A)
         valid = ~is_pad  # (B, T)
         nll = torch.where(valid, -dist.log_prob(actions).sum(dim=-1), 0.0)  # (B, T), padding -> 0
         steps_per_window = valid.sum(dim=1).to(nll.dtype)  # (B,)
@@ -131,14 +138,19 @@ class PlayBCPolicy(PreTrainedPolicy):
             raise ValueError(f"reduction must be 'mean' or 'none', got {reduction!r}")
         return loss, info
 
-    def _training_windows(self, batch: dict[str, Tensor]) -> tuple[Tensor, Tensor, Tensor]:
+    def _training_windows(self, batch: dict[str, Tensor]) -> tuple[Tensor, Tensor, Tensor, Tensor]:
+        """States (B, T, D), the state before each window (B, D), actions (B, T, A) and padding (B, T).
+
+        A batch that already holds windows has no frame before them: its state change starts at zero.
+        """
         device = self.model.device
         if batch[ACTION].dim() == 3:  # already windowed
             actions = batch[ACTION].to(device)
             is_pad = batch.get(PAD_MASK_KEY)
             if is_pad is None:
                 is_pad = torch.zeros(actions.shape[:2], dtype=torch.bool, device=device)
-            return self._state_input(batch, window=True), actions, is_pad.to(device)
+            states = self._state_input(batch, window=True)
+            return states, states[:, 0], actions, is_pad.to(device)
         if self._table is None:
             raise RuntimeError(
                 "Play-BC got a batch of single frames but holds no window table: build it with "
@@ -150,7 +162,8 @@ class PlayBCPolicy(PreTrainedPolicy):
         win = self._table.windows(batch[INDEX_KEY], cfg.window_min_length, cfg.window_max_length)
         check_table_matches(self.name, batch, {k: v[:, 0] for k, v in win.values.items()})
         windows = {key: v.to(device) for key, v in win.values.items()}
-        return self._state_input(windows, window=True), windows[ACTION], win.is_pad.to(device)
+        previous = self._state_input({key: v.to(device) for key, v in win.previous.items()}, window=False)
+        return self._state_input(windows, window=True), previous, windows[ACTION], win.is_pad.to(device)
 
     def _state_input(self, batch: dict[str, Tensor], window: bool) -> Tensor:
         """Concatenate the state inputs into (B, D) or (B, T, D), checking their widths."""
@@ -186,14 +199,20 @@ class PlayBCPolicy(PreTrainedPolicy):
 
 
 class PlayBCNetwork(nn.Module):
-    """State window -> recurrent core -> discretized-logistic mixture per action dimension."""
+    """State window -> recurrent core -> discretized-logistic mixture per action dimension.
+
+    With ``state_delta_input`` the core reads ``[s_t, delta_t]`` and the head ``[h_t, delta_t]``.
+    """
 
     def __init__(self, config: PlayBCConfig) -> None:
         super().__init__()
-        input_size = sum(config.state_dims.values())
-        self.core = RecurrentCore(input_size, config.rnn_hidden_size, config.rnn_num_layers, config.rnn_type)
+        delta_dim = config.state_delta_dim
+        self.delta = StateDelta(config.state_dim, config.input_clip) if delta_dim else None
+        self.core = RecurrentCore(
+            config.state_dim + delta_dim, config.rnn_hidden_size, config.rnn_num_layers, config.rnn_type
+        )
         self.head = DiscretizedLogisticHead(
-            config.rnn_hidden_size,
+            config.rnn_hidden_size + delta_dim,
             config.action_dim,
             config.num_mixture_components,
             num_bins=config.num_action_bins,
@@ -204,12 +223,29 @@ class PlayBCNetwork(nn.Module):
     def device(self) -> torch.device:
         return self.head.proj.weight.device
 
-    def forward(self, x: Tensor) -> DiscretizedLogisticMixture:
-        """(B, T, D) normalized states -> mixture over (B, T, A), from a zero state at t = 0."""
-        features, _ = self.core(x)  # (B, T, H)
-        return self.head(features)
+    def forward(self, x: Tensor, previous: Tensor | None = None) -> DiscretizedLogisticMixture:
+        """(B, T, D) normalized states -> mixture over (B, T, A), from a zero state at t = 0.
 
-    def step(self, x: Tensor, state: RecurrentState) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
-        """(B, D) states of one step -> mixture over (B, A) and the new recurrent state."""
-        features, state = self.core.step(x, state)  # (B, H)
-        return self.head(features), state
+        ``previous`` (B, D) is the state before each window (for ``state_delta_input``; None: zero change
+        at t = 0).
+        """
+        if self.delta is None:
+            features, _ = self.core(x)  # (B, T, H)
+            return self.head(features)
+        delta = self.delta.window(x, x[:, 0] if previous is None else previous)  # (B, T, D)
+        features, _ = self.core(torch.cat([x, delta], dim=-1))  # (B, T, H)
+        return self.head(torch.cat([features, delta], dim=-1))
+
+    def step(
+        self, x: Tensor, state: RecurrentState, delta: Tensor | None = None
+    ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
+        """(B, D) states of one step (and their state change (B, D)) -> mixture over (B, A), new state."""
+        if (delta is None) != (self.delta is None):
+            raise ValueError(
+                f"network built with state_delta_input={self.delta is not None} got delta={delta}"
+            )
+        if delta is None:
+            features, state = self.core.step(x, state)  # (B, H)
+            return self.head(features), state
+        features, state = self.core.step(torch.cat([x, delta], dim=-1), state)  # (B, H)
+        return self.head(torch.cat([features, delta], dim=-1)), state
