@@ -1,6 +1,7 @@
 """Teacher-forced action fit of a trained play policy (play_bc, lmp, gcbc) on windows of a play dataset.
 
-For 32 random 64-step windows of one episode each, the policy's training forward pass (true states; for the
+For 32 random 64-step windows of one episode each (and the frame before each, the previous state of
+``state_delta_input``), the policy's training forward pass (true states; for the
 goal-conditioned ones the window's last state as goal; for LMP the plan z from the posterior mean, the prior
 mean, or zero) gives an action distribution per step. Printed per action dimension: the correlation of the
 distribution's mean with the recorded action (steps 8-63, after the recurrent warm-up), the ratio of their
@@ -58,11 +59,11 @@ def main(checkpoint: str, root: str) -> None:
     s, e, a = (np.stack(hf[k]) for k in ("observation.state", "observation.environment_state", "action"))
     episode = np.asarray(hf["episode_index"])
     rng, starts = np.random.default_rng(0), []
-    while len(starts) < WINDOWS:
-        i = int(rng.integers(0, len(s) - T))
-        if episode[i] == episode[i + T - 1]:
+    while len(starts) < WINDOWS:  # T + 1 frames: the first is the state before the window
+        i = int(rng.integers(0, len(s) - T - 1))
+        if episode[i] == episode[i + T]:
             starts.append(i)
-    idx = np.array([np.arange(i, i + T) for i in starts])  # (W, T)
+    idx = np.array([np.arange(i, i + T + 1) for i in starts])  # (W, T + 1)
     batch = pre(
         {
             "observation.state": torch.tensor(s[idx]),
@@ -73,21 +74,23 @@ def main(checkpoint: str, root: str) -> None:
     print(f"{kind} {checkpoint}: {WINDOWS} windows x {T} steps of {root}")
     with torch.no_grad():
         if kind == "play_bc":
-            inputs, actions, _ = policy._training_windows(batch)
-            _report("teacher-forced", policy.model(inputs), actions)
+            inputs, _, actions, _ = policy._training_windows(batch)
+            _report("teacher-forced", policy.model(inputs[:, 1:], inputs[:, 0]), actions[:, 1:])
         elif kind == "gcbc":
             w = windows_from_batch(policy.config, batch)
-            _report("teacher-forced", policy.decoder(w.states, w.goal), w.actions)
+            dist = policy.decoder(w.states[:, 1:], w.goal, previous=w.states[:, 0])
+            _report("teacher-forced", dist, w.actions[:, 1:])
         else:
             w = windows_from_batch(policy.config, batch)
-            prior = policy.model.proposal(w.states[:, 0], w.goal)
-            posterior = policy.model.recognition(w.states, w.actions, w.lengths)
+            states, actions = w.states[:, 1:], w.actions[:, 1:]
+            prior = policy.model.proposal(states[:, 0], w.goal)
+            posterior = policy.model.recognition(states, actions, w.lengths - 1)
             for name, z in (
                 ("z = posterior mean", posterior.mean),
                 ("z = prior mean", prior.mean),
                 ("z = 0", torch.zeros_like(prior.mean)),
             ):
-                _report(name, policy.model.decoder(w.states, w.goal, z), w.actions)
+                _report(name, policy.model.decoder(states, w.goal, z, w.states[:, 0]), actions)
     same = episode[1:-1] == episode[:-2]
     velocity, action = (s[1:-1] - s[:-2])[same], a[1:-1][same]
     print("data: corr(a_t, s_t - s_{t-1}) for x, y, z:", np.round(_corr(velocity[:, :3], action[:, :3]), 2))

@@ -1,0 +1,141 @@
+"""Closed-loop goal progress of a goal-conditioned checkpoint (lmp, gcbc), next to random and still actions.
+
+Success is all-or-nothing; this shows whether a policy moves the scene *towards* its goal at all. For each
+of the 18 tasks and the first ``--instances`` held-out suite instances, it rolls the policy out for 240 steps
+(instance start, goal observation, as ``lerobot-eval``), and also random actions (uniform in the action
+box, seeded), zero actions and the task's scripted solver (the check that the measure sees success: the
+solver's run is not the one the instance was made with, so it may still fail now and then). The gap is the distance between the scene's 11-D environment state and the
+goal's, in units of the training set's std per dimension, over the dimensions the task changes (where
+start and goal differ by more than 0.1 std). Printed per task and on average: the share of the start gap
+closed at the best step of the episode, ``1 - min_t gap_t / gap_0``; the same for the end-effector's
+distance (m) to the goal's end-effector position (the full 19-D goal includes where the arm ends); and the
+success count.
+
+    python results/cpu/diagnostics/goal_progress.py CHECKPOINT_DIR [--instances 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import torch
+from lerobot.policies.factory import make_pre_post_processors
+from safetensors.torch import load_file
+
+from lerobot_play.datasets import features as F  # noqa: N812
+from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.solvers import make_solver
+from lerobot_play.envs.playroom.suite import load_suite
+from lerobot_play.envs.playroom.tasks import TASK_NAMES
+from lerobot_play.policies.gcbc.modeling_gcbc import GCBCPolicy
+from lerobot_play.policies.lmp.modeling_lmp import LMPPolicy
+
+STEPS = 240
+MOVED_STD = 0.1
+
+
+def _env_std(checkpoint: Path) -> np.ndarray:
+    """The training set's std of the environment state, as saved with the preprocessor's normalizer."""
+    for path in checkpoint.glob("policy_preprocessor_step_*_normalizer_processor.safetensors"):
+        stats = load_file(path)
+        return stats[f"{F.OBS_ENV_STATE}.std"].numpy()
+    raise FileNotFoundError(f"no normalizer stats in {checkpoint}")
+
+
+def _rollout(
+    env: PlayroomEnv, make_actor, task: str, seed: int
+) -> tuple[np.ndarray, bool, np.ndarray, np.ndarray]:
+    """Start state (19,), success, the (T, 19) states after each step, and the goal (19,)."""
+    obs, _ = env.reset(seed=0)
+    start = np.concatenate([obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]]).astype(np.float64)
+    states, success = [], False
+    act = make_actor(task, seed, obs)
+    for _ in range(STEPS):
+        obs, _, terminated, truncated, info = env.step(act(obs))
+        states.append(np.concatenate([obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]]))
+        success |= bool(info["is_success"])
+        if terminated or truncated:
+            break
+    return start, success, np.asarray(states, dtype=np.float64), env.goal.astype(np.float64)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("checkpoint", type=Path)
+    parser.add_argument("--instances", type=int, default=2)
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    torch.manual_seed(0)
+    kind = (args.checkpoint / "config.json").read_text()
+    cls = LMPPolicy if '"type": "lmp"' in kind else GCBCPolicy
+    policy = cls.from_pretrained(args.checkpoint).eval()
+    pre, post = make_pre_post_processors(policy.config, pretrained_path=str(args.checkpoint))
+    std = _env_std(args.checkpoint).astype(np.float64)
+    suite = load_suite()
+
+    def policy_actor(task, seed, obs):
+        policy.reset()
+
+        def act(obs):
+            batch = {
+                F.OBS_STATE: torch.as_tensor(obs[F.ENV_KEY_STATE]).unsqueeze(0),
+                F.OBS_ENV_STATE: torch.as_tensor(obs[F.ENV_KEY_ENV_STATE]).unsqueeze(0),
+                F.OBS_GOAL: torch.as_tensor(obs[F.ENV_KEY_GOAL]).unsqueeze(0),
+            }
+            return post(policy.select_action(pre(batch)))[0].numpy()
+
+        return act
+
+    def solver_actor(task, seed, obs):
+        solver = make_solver(task, rng=np.random.default_rng(seed))
+        solver.reset(obs)
+        return solver.act
+
+    def random_actor(task, seed, obs):
+        rng = np.random.default_rng(seed)
+        return lambda obs: rng.uniform(F.ACTION_LOW, F.ACTION_HIGH).astype(np.float32)
+
+    actors = {
+        "policy": policy_actor,
+        "scripted solver": solver_actor,
+        "random": random_actor,
+        "still": lambda task, seed, obs: lambda obs: np.zeros(F.ACTION_DIM, np.float32),
+    }
+    totals = {name: [] for name in actors}
+    print(
+        f"{'task':20s} "
+        + " ".join(f"{name:>18s}" for name in actors)
+        + "   (scene gap, arm gap closed; wins)"
+    )
+    for task in TASK_NAMES:
+        row = []
+        for name, act in actors.items():
+            closed, reach, wins = [], [], 0
+            for i, inst in enumerate(suite[task][: args.instances]):
+                env = PlayroomEnv(task=task, instances=[inst], max_episode_steps=STEPS, render_mode=None)
+                start, success, states, goal = _rollout(env, act, task, seed=i)
+                env.close()
+                ee = np.linalg.norm(states[:, :3] - goal[:3], axis=1)  # (T,) m
+                reach.append(1.0 - ee.min() / np.linalg.norm(start[:3] - goal[:3]))
+                wins += success
+                scene, scene_goal, scene_start = (
+                    states[:, F.STATE_DIM :],
+                    goal[F.STATE_DIM :],
+                    start[F.STATE_DIM :],
+                )
+                moved = np.abs(scene_goal - scene_start) / std > MOVED_STD
+                if moved.any():
+                    gap0 = np.linalg.norm(((scene_goal - scene_start) / std)[moved])
+                    gaps = np.linalg.norm(((scene - scene_goal) / std)[:, moved], axis=1)
+                    closed.append(1.0 - gaps.min() / gap0)
+            totals[name].append((np.mean(closed), np.mean(reach)))
+            row.append(f"{np.mean(closed):+5.2f} {np.mean(reach):+5.2f} {wins}/{len(reach)}".rjust(18))
+        print(f"{task:20s} " + " ".join(row), flush=True)
+    means = [np.mean(np.asarray(v), axis=0) for v in totals.values()]
+    print(f"{'mean':20s} " + " ".join(f"{m[0]:+5.2f} {m[1]:+5.2f}".rjust(18) for m in means))
+
+
+if __name__ == "__main__":
+    main()
