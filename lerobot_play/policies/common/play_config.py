@@ -38,9 +38,10 @@ class PlayPolicyConfig(PreTrainedConfig):
     Args:
         state_delta_input: also feed the state change ``s_t - s_{t-1}`` (scaled to unit spread on the
             training set, zero at an episode's first frame) to the recurrent core and, through a skip
-            connection, to the action head (:mod:`lerobot_play.policies.common.state_delta`). Off in the
-            paper's configs (the paper's networks read ``s_t`` only), on in the CPU configs, whose small
-            networks and short budgets never learnt to read the motion from ``s_t`` alone.
+            connection, to the action head (:mod:`lerobot_play.policies.common.state_delta`). Off by default
+            and in the paper's configs (the paper's networks read ``s_t`` only); on in the LMP and GCBC CPU
+            configs, whose small decoders and short budgets never learnt to read the motion from ``s_t``
+            alone (``docs/results/state_delta_input.md``).
     """
 
     state_delta_input: bool = False
