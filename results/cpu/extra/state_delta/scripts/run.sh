@@ -14,7 +14,7 @@ if [ ! -f "$model/checkpoints/last/pretrained_model/model.safetensors" ]; then
   .venv/bin/lerobot-train --config_path=configs/train_${TYPE}_cpu.json --dataset.repo_id=local/human \
     --dataset.root=$DATA --dataset.video_backend=pyav --output_dir=$model --steps=$STEPS --batch_size=64 \
     --save_freq=500 --log_freq=100 --seed=$SEED --policy.device=cpu --policy.push_to_hub=false \
-    --wandb.enable=false --policy.decoder_hidden_size=128 --policy.state_delta_input=true \
+    --wandb.enable=false --policy.decoder_hidden_size=128 ${EXTRA:-} --policy.state_delta_input=true \
     --policy.optimizer_lr=$LR --policy.optimizer_grad_clip_norm=$CLIP > $OUT/logs/train_${TAG}_seed$SEED.log 2>&1
 fi
 if [ ! -f "$evaldir/eval_info.json" ]; then
