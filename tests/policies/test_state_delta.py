@@ -122,3 +122,14 @@ def test_off_by_default_and_old_checkpoints_keep_their_shapes(play_dataset):
     assert policy.model.core.rnn.input_size == 19
     assert policy.model.head.proj.in_features == 16
     assert ACTION in policy.config.output_features
+
+
+def test_a_missing_or_unexpected_state_change_is_refused(play_dataset):
+    policy = _policy(play_dataset, PlayBCConfig(rnn_hidden_size=16, **SMALL))
+    x = torch.zeros(2, 19)
+    state = policy.model.core.initial_state(2, x.device, x.dtype)
+    with pytest.raises(ValueError, match="state_delta_input=True but given no state change"):
+        policy.model.step(x, state)
+    plain = _policy(play_dataset, PlayBCConfig(rnn_hidden_size=16, num_mixture_components=3, device="cpu"))
+    with pytest.raises(ValueError, match="state_delta_input=False but given a state change"):
+        plain.model.step(x, state, torch.zeros(2, 19))

@@ -230,7 +230,8 @@ class GoalConditionedDecoder(nn.Module):
         (B, A) and the new RNN state."""
         if (delta is None) != (self.delta is None):
             raise ValueError(
-                f"decoder built with state_delta_input={self.delta is not None} got delta={delta}"
+                f"decoder built with state_delta_input={self.delta is not None} but given "
+                f"{'no' if delta is None else 'a'} state change"
             )
         inputs = self._inputs(state, goal, z)  # (B, S + G + Z)
         if delta is None:

@@ -242,7 +242,8 @@ class PlayBCNetwork(nn.Module):
         """(B, D) states of one step (and their state change (B, D)) -> mixture over (B, A), new state."""
         if (delta is None) != (self.delta is None):
             raise ValueError(
-                f"network built with state_delta_input={self.delta is not None} got delta={delta}"
+                f"network built with state_delta_input={self.delta is not None} but given "
+                f"{'no' if delta is None else 'a'} state change"
             )
         if delta is None:
             features, state = self.core.step(x, state)  # (B, H)
