@@ -27,7 +27,7 @@ from lerobot_play.policies.common.discretized_logistic import (
 from lerobot_play.policies.common.goal_config import GoalConditionedConfig
 from lerobot_play.policies.common.goals import hindsight_goal, last_real_step, select_goal_dims
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
-from lerobot_play.policies.common.state_delta import PreviousState, StateDelta
+from lerobot_play.policies.common.state_delta import StateDelta, decode_step, decode_window
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
 
@@ -125,11 +125,6 @@ class GoalWindowSource:
         self.config = config
         self.table = load_frame_table(config, dataset_meta, dataset_stats)
 
-    def fit_state_delta(self, decoder: GoalConditionedDecoder) -> None:
-        """Fit the decoder's state-change scale to this training set (no-op without ``state_delta_input``)."""
-        if decoder.delta is not None:
-            decoder.delta.fit(self.table.within_episode_differences(self.config.state_keys))
-
     def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
         """Windows starting at the batch's frames ``index`` (B,), each relabelled with its last real state."""
         if INDEX_KEY not in batch:
@@ -211,12 +206,7 @@ class GoalConditionedDecoder(nn.Module):
         t = 0).
         """
         inputs = self._inputs(states, goal, z)  # (B, T, S + G + Z)
-        if self.delta is None:
-            features, _ = self.core(inputs)  # (B, T, H)
-            return self.head(features)  # over (B, T, A)
-        delta = self.delta.window(states, states[:, 0] if previous is None else previous)  # (B, T, S)
-        features, _ = self.core(torch.cat([inputs, delta], dim=-1))  # (B, T, H)
-        return self.head(torch.cat([features, delta], dim=-1))
+        return decode_window(self.core, self.head, self.delta, inputs, states, previous)  # over (B, T, A)
 
     def step(
         self,
@@ -228,18 +218,4 @@ class GoalConditionedDecoder(nn.Module):
     ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
         """One acting step: state (B, S), goal (B, G), z (B, Z), state change (B, S) -> mixture over
         (B, A) and the new RNN state."""
-        if (delta is None) != (self.delta is None):
-            raise ValueError(
-                f"decoder built with state_delta_input={self.delta is not None} but given "
-                f"{'no' if delta is None else 'a'} state change"
-            )
-        inputs = self._inputs(state, goal, z)  # (B, S + G + Z)
-        if delta is None:
-            features, rnn_state = self.core.step(inputs, rnn_state)  # (B, H)
-            return self.head(features), rnn_state
-        features, rnn_state = self.core.step(torch.cat([inputs, delta], dim=-1), rnn_state)  # (B, H)
-        return self.head(torch.cat([features, delta], dim=-1)), rnn_state
-
-    def state_change(self, previous: PreviousState, state: Tensor) -> Tensor | None:
-        """Acting: the state change (B, S) for ``step`` from the remembered previous states (None if off)."""
-        return None if self.delta is None else previous.delta(self.delta, state)
+        return decode_step(self.core, self.head, self.delta, self._inputs(state, goal, z), delta, rnn_state)

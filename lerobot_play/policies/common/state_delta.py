@@ -22,8 +22,19 @@ forgets it on ``reset()`` (new episodes).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import torch
 from torch import Tensor, nn
+
+if TYPE_CHECKING:
+    from lerobot_play.policies.common.discretized_logistic import (
+        DiscretizedLogisticHead,
+        DiscretizedLogisticMixture,
+    )
+    from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
+    from lerobot_play.policies.common.windows import FrameTable
 
 _MIN_SPREAD = 1e-6
 """Differences of a dimension that never changed in the data (spread ~ 0) are scaled by 1 / this floor."""
@@ -82,6 +93,54 @@ class StateDelta(nn.Module):
         return self._scaled(state - previous)
 
 
+def fit_state_delta(delta: StateDelta | None, table: FrameTable, keys: Sequence[str]) -> None:
+    """Fit ``delta``'s scale to the within-episode differences of the training table's ``keys`` (no-op if None)."""
+    if delta is not None:
+        delta.fit(table.within_episode_differences(keys))
+
+
+def decode_window(
+    core: RecurrentCore,
+    head: DiscretizedLogisticHead,
+    delta: StateDelta | None,
+    inputs: Tensor,
+    states: Tensor,
+    previous: Tensor | None,
+) -> DiscretizedLogisticMixture:
+    """Teacher-forced pass over a window: ``inputs`` (B, T, F) into the core, its features into the head.
+
+    With ``delta``, the scaled changes of ``states`` (B, T, S) after ``previous`` (B, S; None: zero change at
+    t = 0) are appended to the core's inputs and to the head's features.
+    """
+    if delta is None:
+        features, _ = core(inputs)  # (B, T, H)
+        return head(features)
+    change = delta.window(states, states[:, 0] if previous is None else previous)  # (B, T, S)
+    features, _ = core(torch.cat([inputs, change], dim=-1))  # (B, T, H)
+    return head(torch.cat([features, change], dim=-1))
+
+
+def decode_step(
+    core: RecurrentCore,
+    head: DiscretizedLogisticHead,
+    delta: StateDelta | None,
+    inputs: Tensor,
+    change: Tensor | None,
+    rnn_state: RecurrentState,
+) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
+    """One acting step of :func:`decode_window`: ``inputs`` (B, F), the state ``change`` (B, S) or None."""
+    if (change is None) != (delta is None):
+        raise ValueError(
+            f"built with state_delta_input={delta is not None} but given "
+            f"{'no' if change is None else 'a'} state change"
+        )
+    if change is None:
+        features, rnn_state = core.step(inputs, rnn_state)  # (B, H)
+        return head(features), rnn_state
+    features, rnn_state = core.step(torch.cat([inputs, change], dim=-1), rnn_state)  # (B, H)
+    return head(torch.cat([features, change], dim=-1)), rnn_state
+
+
 class PreviousState:
     """The previous observed (normalized) state of every env, for acting with ``state_delta_input``."""
 
@@ -100,8 +159,13 @@ class PreviousState:
         done = done.to(self.value.device, torch.bool)
         self.fresh = done if self.fresh is None else self.fresh | done
 
-    def delta(self, delta: StateDelta, state: Tensor) -> Tensor:
-        """The scaled difference (B, D) of ``state`` from the previous one, then remember ``state``."""
+    def delta(self, delta: StateDelta | None, state: Tensor) -> Tensor | None:
+        """The scaled difference (B, D) of ``state`` from the previous one, then remember ``state``.
+
+        None (and nothing remembered) for a policy built without ``state_delta_input`` (``delta`` None).
+        """
+        if delta is None:
+            return None
         out = delta.step(state, self.value)
         if self.fresh is not None:
             out = torch.where(self.fresh.unsqueeze(-1), torch.zeros_like(out), out)

@@ -24,7 +24,7 @@ from lerobot_play.policies.common.goal_policy import (
     windows_from_batch,
 )
 from lerobot_play.policies.common.recurrent import RecurrentState
-from lerobot_play.policies.common.state_delta import PreviousState
+from lerobot_play.policies.common.state_delta import PreviousState, fit_state_delta
 from lerobot_play.policies.gcbc.configuration_gcbc import GCBCConfig
 
 
@@ -55,7 +55,7 @@ class GCBCPolicy(PreTrainedPolicy):
             GoalWindowSource(config, dataset_meta, dataset_stats) if dataset_meta is not None else None
         )
         if self._source is not None:
-            self._source.fit_state_delta(self.decoder)
+            fit_state_delta(self.decoder.delta, self._source.table, config.state_keys)
         self._previous = PreviousState()
         self.reset()
 
@@ -88,7 +88,7 @@ class GCBCPolicy(PreTrainedPolicy):
         if self._rnn_state is None or self._steps_since_restart >= self.config.replan_every:
             self._rnn_state = self.decoder.core.initial_state(state.shape[0], self.device, state.dtype)
             self._steps_since_restart = 0
-        delta = self.decoder.state_change(self._previous, state)  # (B, 19) or None
+        delta = self._previous.delta(self.decoder.delta, state)  # (B, 19) or None
         dist, self._rnn_state = self.decoder.step(state, goal, None, self._rnn_state, delta)
         self._steps_since_restart += 1
         return dist.select(self.config.action_selection, self.config.temperature)  # (B, A)

@@ -37,7 +37,7 @@ from lerobot_play.policies.common.goal_policy import (
     windows_from_batch,
 )
 from lerobot_play.policies.common.recurrent import RecurrentState
-from lerobot_play.policies.common.state_delta import PreviousState
+from lerobot_play.policies.common.state_delta import PreviousState, fit_state_delta
 from lerobot_play.policies.lmp.configuration_lmp import LMPConfig
 from lerobot_play.policies.lmp.gaussian import DiagonalGaussian, GaussianHead
 
@@ -82,7 +82,7 @@ class LMPPolicy(PreTrainedPolicy):
             GoalWindowSource(config, dataset_meta, dataset_stats) if dataset_meta is not None else None
         )
         if self._source is not None:
-            self._source.fit_state_delta(self.model.decoder)
+            fit_state_delta(self.model.decoder.delta, self._source.table, config.state_keys)
         self._previous = PreviousState()
         self.reset()
 
@@ -137,7 +137,7 @@ class LMPPolicy(PreTrainedPolicy):
         else:
             self._replan_where_goal_changed(state, goal)
         self._plan_goal = goal.clone()  # (B, G)
-        delta = self.model.decoder.state_change(self._previous, state)  # (B, 19) or None
+        delta = self._previous.delta(self.model.decoder.delta, state)  # (B, 19) or None
         dist, self._rnn_state = self.model.decoder.step(state, goal, self._plan, self._rnn_state, delta)
         self._steps_since_plan += 1
         return dist.select(self.config.action_selection, self.config.temperature)  # (B, A)

@@ -27,7 +27,13 @@ from lerobot_play.policies.common.discretized_logistic import (
     DiscretizedLogisticMixture,
 )
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
-from lerobot_play.policies.common.state_delta import PreviousState, StateDelta
+from lerobot_play.policies.common.state_delta import (
+    PreviousState,
+    StateDelta,
+    decode_step,
+    decode_window,
+    fit_state_delta,
+)
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY, FrameTable
 from lerobot_play.policies.play_bc.configuration_play_bc import PlayBCConfig
@@ -60,8 +66,7 @@ class PlayBCPolicy(PreTrainedPolicy):
         self._table: FrameTable | None = None  # plain attribute: never in the state_dict
         if dataset_meta is not None:
             self._table = load_frame_table(config, dataset_meta, dataset_stats)
-            if self.model.delta is not None:
-                self.model.delta.fit(self._table.within_episode_differences(config.state_keys))
+            fit_state_delta(self.model.delta, self._table, config.state_keys)
         self._rnn_state: RecurrentState | None = None
         self._previous = PreviousState()
 
@@ -95,7 +100,7 @@ class PlayBCPolicy(PreTrainedPolicy):
                 f"batch size changed from {self._rnn_state[0].shape[1]} to {x.shape[0]} envs without a "
                 "reset(); call policy.reset() before acting on a new set of envs"
             )
-        delta = None if self.model.delta is None else self._previous.delta(self.model.delta, x)  # (B, D)
+        delta = self._previous.delta(self.model.delta, x)  # (B, D) or None
         dist, self._rnn_state = self.model.step(x, self._rnn_state, delta)
         action = dist.select(self.config.action_selection, self.config.temperature)  # (B, A)
         return action.unsqueeze(1)
@@ -229,24 +234,10 @@ class PlayBCNetwork(nn.Module):
         ``previous`` (B, D) is the state before each window (for ``state_delta_input``; None: zero change
         at t = 0).
         """
-        if self.delta is None:
-            features, _ = self.core(x)  # (B, T, H)
-            return self.head(features)
-        delta = self.delta.window(x, x[:, 0] if previous is None else previous)  # (B, T, D)
-        features, _ = self.core(torch.cat([x, delta], dim=-1))  # (B, T, H)
-        return self.head(torch.cat([features, delta], dim=-1))
+        return decode_window(self.core, self.head, self.delta, x, x, previous)
 
     def step(
         self, x: Tensor, state: RecurrentState, delta: Tensor | None = None
     ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
         """(B, D) states of one step (and their state change (B, D)) -> mixture over (B, A), new state."""
-        if (delta is None) != (self.delta is None):
-            raise ValueError(
-                f"network built with state_delta_input={self.delta is not None} but given "
-                f"{'no' if delta is None else 'a'} state change"
-            )
-        if delta is None:
-            features, state = self.core.step(x, state)  # (B, H)
-            return self.head(features), state
-        features, state = self.core.step(torch.cat([x, delta], dim=-1), state)  # (B, H)
-        return self.head(torch.cat([features, delta], dim=-1)), state
+        return decode_step(self.core, self.head, self.delta, x, delta, state)
