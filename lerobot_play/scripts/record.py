@@ -6,9 +6,11 @@ Examples::
     lerobot-play record --output_dir=data/human_play --minutes=8 --resume=true        # append 8 more minutes
     lerobot-play record --output_dir=data/play_cams --minutes=2 --cameras='[side]'    # + side-camera video
     lerobot-play record --output_dir=data/my_play --operator=keyboard                 # a person, MuJoCo viewer
+    lerobot-play record --output_dir=data/my_play --operator=gamepad                  # the same with a gamepad
 
-The scripted operator runs headless and far faster than real time; the keyboard operator runs in real
-time in a MuJoCo viewer window (``docs/play_data.md`` lists the keys). Both write through the crash-safe
+The scripted operator runs headless and far faster than real time; the keyboard and gamepad operators
+run in real time in a MuJoCo viewer window (``docs/play_data.md`` lists the keys and sticks; the gamepad
+needs the ``gamepad`` extra, pygame). Both write through the crash-safe
 :class:`~lerobot_play.datasets.writer.PlayDatasetWriter`: Ctrl-C keeps every completed episode.
 """
 
@@ -24,7 +26,9 @@ from draccus.utils import ParsingError
 
 from lerobot_play.datasets import features as F
 
-OPERATORS = ("scripted", "keyboard")
+OPERATORS = ("scripted", "keyboard", "gamepad")
+PRODUCERS = {"keyboard": "keyboard_teleop/v1", "gamepad": "gamepad_teleop/v1"}
+"""Producer tag of the datasets a person records, per operator."""
 
 
 @dataclass
@@ -39,7 +43,8 @@ class RecordConfig:
         resume: append to an existing dataset at ``output_dir`` (false: refuse to touch it).
         cameras: cameras to record as video (``observation.images.<cam>``), e.g. ``[side]``; none by default.
         image_size: camera image height and width (pixels).
-        operator: ``scripted`` (the stochastic play operator) or ``keyboard`` (a person, MuJoCo viewer).
+        operator: ``scripted`` (the stochastic play operator), ``keyboard`` or ``gamepad`` (a person, MuJoCo
+            viewer).
         repo_id: LeRobot repo id stored in the dataset (a label when ``output_dir`` is given).
         source: ``source`` column value (``human`` for human or scripted-human play).
     """
@@ -81,34 +86,49 @@ def run(cfg: RecordConfig) -> None:
     """Record according to ``cfg`` and print a summary."""
     from lerobot_play.datasets.writer import PlayDatasetWriter
 
-    producer = "keyboard_teleop/v1" if cfg.operator == "keyboard" else _scripted_producer()
+    producer = PRODUCERS.get(cfg.operator) or _scripted_producer()
     size = (cfg.image_size, cfg.image_size)
-    with PlayDatasetWriter(
-        cfg.output_dir,
-        cfg.repo_id,
-        source=cfg.source,
-        producer=producer,
-        camera_names=tuple(cfg.cameras),
-        image_size=size,
-        resume=cfg.resume,
-    ) as writer:
-        before = writer.num_episodes
-        start = time.perf_counter()
-        try:
-            if cfg.operator == "keyboard":
-                from lerobot_play.teleoperators.viewer_teleop import record_keyboard_play
+    gamepad = _open_gamepad() if cfg.operator == "gamepad" else None  # fails before anything is written
+    try:
+        with PlayDatasetWriter(
+            cfg.output_dir,
+            cfg.repo_id,
+            source=cfg.source,
+            producer=producer,
+            camera_names=tuple(cfg.cameras),
+            image_size=size,
+            resume=cfg.resume,
+        ) as writer:
+            before = writer.num_episodes
+            start = time.perf_counter()
+            try:
+                if cfg.operator in PRODUCERS:
+                    from lerobot_play.teleoperators.viewer_teleop import record_viewer_play
 
-                record_keyboard_play(writer, seed=cfg.seed, image_size=size)
-            else:
-                _record_scripted(cfg, writer, size)
-        except KeyboardInterrupt:
-            print(f"\ninterrupted: the episode in progress was dropped; {writer.num_episodes} episodes kept")
-        wall = time.perf_counter() - start
-        frames = writer.num_frames
-        print(
-            f"{cfg.output_dir}: {writer.num_episodes} episodes ({writer.num_episodes - before} new), "
-            f"{frames} frames = {frames / F.FPS / 60:.1f} min of play; this run took {wall:.1f} s"
-        )
+                    record_viewer_play(writer, seed=cfg.seed, image_size=size, gamepad=gamepad)
+                else:
+                    _record_scripted(cfg, writer, size)
+            except KeyboardInterrupt:
+                print(
+                    f"\ninterrupted: the episode in progress was dropped; {writer.num_episodes} episodes kept"
+                )
+            wall = time.perf_counter() - start
+            frames = writer.num_frames
+            print(
+                f"{cfg.output_dir}: {writer.num_episodes} episodes ({writer.num_episodes - before} new), "
+                f"{frames} frames = {frames / F.FPS / 60:.1f} min of play; this run took {wall:.1f} s"
+            )
+    finally:
+        if gamepad is not None:
+            gamepad.close()
+
+
+def _open_gamepad():
+    from lerobot_play.teleoperators.gamepad_device import PygameGamepad
+
+    pad = PygameGamepad()
+    print(f"gamepad: {pad.name}")
+    return pad
 
 
 def _scripted_producer() -> str:
@@ -150,5 +170,5 @@ def main(argv: list[str]) -> None:
         sys.exit(f"lerobot-play record: {err.__cause__ or err}")
     try:
         run(cfg)
-    except (FileExistsError, ValueError, RuntimeError) as err:
+    except (FileExistsError, ValueError, RuntimeError, ImportError) as err:
         sys.exit(f"lerobot-play record: {err}")

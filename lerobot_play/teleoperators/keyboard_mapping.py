@@ -26,18 +26,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lerobot_play.datasets import features as F
+from lerobot_play.teleoperators.teleop_command import (  # noqa: F401  (FINGER_OPEN: part of this API)
+    FINGER_OPEN,
+    LINEAR_SPEED,
+    YAW_SPEED,
+    TeleopCommand,
+    finger_action,
+)
 
 HOLD_S = 0.35
 """How long one key press keeps moving (s); longer than the 33 ms OS auto-repeat period."""
-
-LINEAR_SPEED = 0.15
-"""End-effector speed while a translation key is held (m/s)."""
-
-YAW_SPEED = 1.0
-"""Yaw rate while a rotation key is held (rad/s)."""
-
-FINGER_OPEN = 0.04
-"""Finger opening of the open gripper (m, each finger)."""
 
 # GLFW key codes (glfw3.h).
 _KP = {d: 320 + d for d in range(10)}
@@ -70,7 +68,7 @@ _DISCARD_KEYS = frozenset({KEY_KP_DECIMAL, KEY_DELETE})
 
 
 @dataclass
-class KeyboardCommand:
+class KeyboardCommand(TeleopCommand):
     """Turns timestamped key presses into per-step actions.
 
     Args:
@@ -80,9 +78,6 @@ class KeyboardCommand:
 
     fps: int = F.FPS
     hold_s: float = HOLD_S
-    gripper_open: bool = True
-    save_requested: bool = False
-    discard_requested: bool = False
     _until: dict[int, tuple[float, float]] = field(default_factory=dict)  # axis -> (sign, expiry time)
 
     def on_key(self, keycode: int, now: float) -> None:
@@ -111,12 +106,5 @@ class KeyboardCommand:
                 continue
             speed = YAW_SPEED if axis >= 3 else LINEAR_SPEED
             action[axis] = sign * speed / self.fps
-        target = FINGER_OPEN if self.gripper_open else 0.0
-        action[6:8] = np.asarray(target, dtype=np.float32) - np.asarray(fingers, dtype=np.float32)
+        action[6:8] = finger_action(self.gripper_open, fingers)
         return np.clip(action, F.ACTION_LOW, F.ACTION_HIGH)
-
-    def pop_episode_event(self) -> str | None:
-        """``"save"``, ``"discard"`` or None; clears the request."""
-        event = "save" if self.save_requested else "discard" if self.discard_requested else None
-        self.save_requested = self.discard_requested = False
-        return event

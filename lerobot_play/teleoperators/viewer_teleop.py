@@ -1,11 +1,13 @@
-"""A person plays in a MuJoCo viewer window with the keyboard; frames go to the same crash-safe writer.
+"""A person plays in a MuJoCo viewer window with the keyboard or a gamepad; frames go to the crash-safe writer.
 
-``lerobot-play record --operator=keyboard --output_dir=DIR`` opens ``mujoco.viewer.launch_passive`` on
-the Playroom and runs the scene in real time (30 Hz). Keys (see
+``lerobot-play record --operator=keyboard|gamepad --output_dir=DIR`` opens ``mujoco.viewer.launch_passive``
+on the Playroom and runs the scene in real time (30 Hz). Keyboard (see
 :mod:`lerobot_play.teleoperators.keyboard_mapping`): numpad or arrows/PgUp/PgDn/Home/End move the end
-effector, 5/Insert toggles the gripper, Enter saves the episode, ./Delete discards it. Closing the
-window saves the episode in progress if it is at least :data:`MIN_EPISODE_S` long; Ctrl-C drops it.
-Needs a display (X11/Wayland with GLFW); the key mapping itself is tested headless.
+effector, 5/Insert toggles the gripper, Enter saves the episode, ./Delete discards it. Gamepad (see
+:mod:`lerobot_play.teleoperators.gamepad_mapping`): sticks move, A toggles the gripper, Start saves, Back
+discards (the keyboard's Enter and Delete work too). Closing the window saves the episode in progress if it is at
+least :data:`MIN_EPISODE_S` long; Ctrl-C drops it. Needs a display (X11/Wayland with GLFW); the key and
+stick mappings are tested headless.
 """
 
 from __future__ import annotations
@@ -13,30 +15,46 @@ from __future__ import annotations
 import threading
 import time
 
+import numpy as np
+
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.writer import PlayDatasetWriter
 from lerobot_play.teleoperators.keyboard_mapping import KeyboardCommand
+from lerobot_play.teleoperators.teleop_command import TeleopCommand
 
 MIN_EPISODE_S = 1.0
 """Shortest episode kept when the window is closed (s)."""
 
 
-def record_keyboard_play(
-    writer: PlayDatasetWriter, seed: int = 0, image_size: tuple[int, int] = (128, 128)
+def record_viewer_play(
+    writer: PlayDatasetWriter,
+    seed: int = 0,
+    image_size: tuple[int, int] = (128, 128),
+    gamepad=None,
 ) -> None:
-    """Run the viewer loop until the window is closed, committing episodes on Enter."""
+    """Run the viewer loop until the window is closed, committing episodes on Enter (or Start).
+
+    Args:
+        writer: where the episodes go.
+        seed: scene seed of the first reset.
+        image_size: camera image size, when the writer records cameras.
+        gamepad: an opened :class:`~lerobot_play.teleoperators.gamepad_device.PygameGamepad` to play with
+            (polled every step; its sticks and buttons drive the arm); None: the keyboard.
+    """
     import mujoco.viewer
 
     from lerobot_play.datasets.human_play import make_play_env
+    from lerobot_play.teleoperators.gamepad_mapping import GamepadCommand
 
     env = make_play_env(writer.camera_names, image_size)
     obs, _ = env.reset(seed=seed)
-    command = KeyboardCommand()
+    keys = KeyboardCommand()
+    pad = GamepadCommand(layout=gamepad.layout) if gamepad is not None else None
     lock = threading.Lock()
 
     def on_key(keycode: int) -> None:
         with lock:
-            command.on_key(keycode, time.monotonic())
+            keys.on_key(keycode, time.monotonic())
 
     period = 1.0 / F.FPS
     writer.start_episode(seed=seed)
@@ -44,9 +62,11 @@ def record_keyboard_play(
         next_tick = time.monotonic()
         while viewer.is_running():
             now = time.monotonic()
+            fingers = obs[F.ENV_KEY_STATE][6:8]
             with lock:
-                action = command.action(now, obs[F.ENV_KEY_STATE][6:8])
-                event = command.pop_episode_event()
+                if pad is not None:
+                    pad.update(*gamepad.read())
+                action, event = _step_command(keys, pad, now, fingers)
             if event == "save" and writer.pending_frames:
                 writer.save_episode()
                 print(f"saved episode {writer.num_episodes - 1}")
@@ -71,3 +91,15 @@ def record_keyboard_play(
     if writer.pending_frames >= MIN_EPISODE_S * F.FPS:
         writer.save_episode()
     env.close()
+
+
+def _step_command(
+    keys: KeyboardCommand, pad: TeleopCommand | None, now: float, fingers
+) -> tuple[np.ndarray, str | None]:
+    """This step's action and episode event: the pad drives the arm when there is one, else the keys.
+
+    With a gamepad the keyboard's save and discard keys still work (its motion keys do not).
+    """
+    if pad is None:
+        return keys.action(now, fingers), keys.pop_episode_event()
+    return pad.action(now, fingers), pad.pop_episode_event() or keys.pop_episode_event()
