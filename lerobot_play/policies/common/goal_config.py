@@ -91,6 +91,7 @@ class GoalConditionedConfig(PlayPolicyConfig):
         self._check_choice("rnn_type", self.rnn_type, RNN_TYPES)
         self._check_choice("action_selection", self.action_selection, SELECTION_MODES)
         self._check_dtype()
+        self._check_input_skip()
         positive_ints = (
             "decoder_num_layers",
             "decoder_hidden_size",

@@ -26,6 +26,7 @@ from lerobot_play.policies.common.discretized_logistic import (
 )
 from lerobot_play.policies.common.goal_config import GoalConditionedConfig
 from lerobot_play.policies.common.goals import hindsight_goal, last_real_step, select_goal_dims
+from lerobot_play.policies.common.input_skip import make_input_skip
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
 from lerobot_play.policies.common.state_delta import StateDelta, decode_step, decode_window
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
@@ -162,7 +163,8 @@ def masked_action_nll(
 class GoalConditionedDecoder(nn.Module):
     """pi(a_t | s_t, s_g, z): a recurrent core over ``[s_t, s_g, z]`` and a discretized-logistic head.
 
-    With ``state_delta_input`` the core reads ``[s_t, s_g, z, delta_t]`` and the head ``[h_t, delta_t]``.
+    With ``state_delta_input`` the core reads ``[s_t, s_g, z, delta_t]`` and the head ``[h_t, delta_t]``; with
+    ``input_skip_size`` the head also reads an MLP of the core's input.
 
     Args:
         config: decoder sizes, goal space and action head settings.
@@ -178,8 +180,9 @@ class GoalConditionedDecoder(nn.Module):
         self.core = RecurrentCore(
             input_size, config.decoder_hidden_size, config.decoder_num_layers, config.rnn_type
         )
+        self.skip = make_input_skip(input_size, config.input_skip_size)
         self.head = DiscretizedLogisticHead(
-            config.decoder_hidden_size + delta_dim,
+            config.decoder_hidden_size + delta_dim + config.input_skip_size,
             config.action_dim,
             config.num_mixture_components,
             num_bins=config.num_action_bins,
@@ -206,7 +209,7 @@ class GoalConditionedDecoder(nn.Module):
         t = 0).
         """
         inputs = self._inputs(states, goal, z)  # (B, T, S + G + Z)
-        return decode_window(self.core, self.head, self.delta, inputs, states, previous)  # over (B, T, A)
+        return decode_window(self.core, self.head, self.delta, inputs, states, previous, self.skip)
 
     def step(
         self,
@@ -218,4 +221,5 @@ class GoalConditionedDecoder(nn.Module):
     ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
         """One acting step: state (B, S), goal (B, G), z (B, Z), state change (B, S) -> mixture over
         (B, A) and the new RNN state."""
-        return decode_step(self.core, self.head, self.delta, self._inputs(state, goal, z), delta, rnn_state)
+        inputs = self._inputs(state, goal, z)
+        return decode_step(self.core, self.head, self.delta, inputs, delta, rnn_state, self.skip)

@@ -42,9 +42,21 @@ class PlayPolicyConfig(PreTrainedConfig):
             and in the paper's configs (the paper's networks read ``s_t`` only); on in the LMP and GCBC CPU
             configs, whose small decoders and short budgets never learnt to read the motion from ``s_t``
             alone (``docs/results/state_delta_input.md``).
+        input_skip_size: width of a two-layer ReLU MLP of the decoder's step input whose output joins the
+            recurrent features at the action head (:mod:`lerobot_play.policies.common.input_skip`); 0
+            (default, the paper's decoder): off. On in the CPU configs, whose small LSTMs did not learn
+            the actions' dependence on the current input (``docs/results/decoder_input_skip.md``).
     """
 
     state_delta_input: bool = False
+    input_skip_size: int = 0
+
+    def _check_input_skip(self) -> None:
+        if not (isinstance(self.input_skip_size, int) and self.input_skip_size >= 0):
+            raise ValueError(
+                f"{type(self).__name__}.input_skip_size must be an integer >= 0 (0: off), "
+                f"got {self.input_skip_size!r}"
+            )
 
     def _check_choice(self, name: str, value: str, choices: tuple[str, ...]) -> None:
         if value not in choices:

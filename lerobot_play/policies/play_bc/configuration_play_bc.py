@@ -85,6 +85,7 @@ class PlayBCConfig(PlayPolicyConfig):
         self._check_choice("rnn_type", self.rnn_type, RNN_TYPES)
         self._check_choice("action_selection", self.action_selection, SELECTION_MODES)
         self._check_dtype()
+        self._check_input_skip()
         for name in ("rnn_num_layers", "rnn_hidden_size", "num_mixture_components", "window_min_length"):
             if getattr(self, name) < 1:
                 raise ValueError(f"PlayBCConfig.{name} must be >= 1, got {getattr(self, name)}")

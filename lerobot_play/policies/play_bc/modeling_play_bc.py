@@ -26,6 +26,7 @@ from lerobot_play.policies.common.discretized_logistic import (
     DiscretizedLogisticHead,
     DiscretizedLogisticMixture,
 )
+from lerobot_play.policies.common.input_skip import make_input_skip
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
 from lerobot_play.policies.common.state_delta import (
     PreviousState,
@@ -206,7 +207,8 @@ class PlayBCPolicy(PreTrainedPolicy):
 class PlayBCNetwork(nn.Module):
     """State window -> recurrent core -> discretized-logistic mixture per action dimension.
 
-    With ``state_delta_input`` the core reads ``[s_t, delta_t]`` and the head ``[h_t, delta_t]``.
+    With ``state_delta_input`` the core reads ``[s_t, delta_t]`` and the head ``[h_t, delta_t]``; with
+    ``input_skip_size`` the head also reads an MLP of the core's input.
     """
 
     def __init__(self, config: PlayBCConfig) -> None:
@@ -216,8 +218,9 @@ class PlayBCNetwork(nn.Module):
         self.core = RecurrentCore(
             config.state_dim + delta_dim, config.rnn_hidden_size, config.rnn_num_layers, config.rnn_type
         )
+        self.skip = make_input_skip(config.state_dim + delta_dim, config.input_skip_size)
         self.head = DiscretizedLogisticHead(
-            config.rnn_hidden_size + delta_dim,
+            config.rnn_hidden_size + delta_dim + config.input_skip_size,
             config.action_dim,
             config.num_mixture_components,
             num_bins=config.num_action_bins,
@@ -234,10 +237,10 @@ class PlayBCNetwork(nn.Module):
         ``previous`` (B, D) is the state before each window (for ``state_delta_input``; None: zero change
         at t = 0).
         """
-        return decode_window(self.core, self.head, self.delta, x, x, previous)
+        return decode_window(self.core, self.head, self.delta, x, x, previous, self.skip)
 
     def step(
         self, x: Tensor, state: RecurrentState, delta: Tensor | None = None
     ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
         """(B, D) states of one step (and their state change (B, D)) -> mixture over (B, A), new state."""
-        return decode_step(self.core, self.head, self.delta, x, delta, state)
+        return decode_step(self.core, self.head, self.delta, x, delta, state, self.skip)
