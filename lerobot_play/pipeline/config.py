@@ -103,6 +103,7 @@ class PlayBCStageConfig(TrainStageConfig):
         default_factory=lambda: [
             "--policy.rnn_num_layers=1",
             "--policy.rnn_hidden_size=64",
+            "--policy.input_skip_size=64",
             "--num_workers=0",
         ]
     )
@@ -131,6 +132,7 @@ class LMPStageConfig(TrainStageConfig):
             "--policy.prior_hidden_size=64",
             "--policy.decoder_num_layers=1",
             "--policy.decoder_hidden_size=64",
+            "--policy.input_skip_size=64",
         ]
     )
     seeds: list[int] = field(default_factory=lambda: [0])

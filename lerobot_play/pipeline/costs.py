@@ -7,7 +7,9 @@ rescales the ETA by the measured/estimated ratio of the stages done so far.
 
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
 from lerobot_play.pipeline.config import PipelineConfig
 
@@ -42,6 +44,9 @@ GPU_TRAIN_STEP_S = {
     ("lmp", 2048): 0.12,
 }
 """Assumed GPU train step costs for the ``paper`` config's estimate (see docs/pipeline.md)."""
+INPUT_SKIP_FACTOR = 1.4
+"""Step cost with ``input_skip_size`` over without: GCBC 2 x 128 + a 256-unit skip, 0.31-0.37 vs 0.23-0.24 s
+(two jobs on the 2-core EPYC box, docs/results/decoder_input_skip.md)."""
 FRAMES_PER_HOUR = 30 * 3600
 
 
@@ -50,6 +55,15 @@ def _hidden(overrides: list[str], key: str, default: int) -> int:
         if flag.startswith(f"--policy.{key}="):
             return int(flag.split("=", 1)[1])
     return default
+
+
+def _skip_factor(config_path: str, overrides: list[str]) -> float:
+    """:data:`INPUT_SKIP_FACTOR` when the train config (or an override) sets ``input_skip_size`` > 0, else 1."""
+    try:
+        size = int(json.loads(Path(config_path).read_text()).get("policy", {}).get("input_skip_size", 0))
+    except (OSError, ValueError):
+        size = 0
+    return INPUT_SKIP_FACTOR if _hidden(overrides, "input_skip_size", size) > 0 else 1.0
 
 
 def train_step_s(policy: str, hidden: int, batch_size: int, device: str = "cpu") -> float:
@@ -73,13 +87,15 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         hidden = int(
             flags.get("policy.rnn_hidden_size", _hidden(cfg.play_bc.overrides, "rnn_hidden_size", default))
         )
-        return CLI_STARTUP_S + cfg.play_bc.steps * train_step_s(
-            "play_bc", hidden, cfg.play_bc.batch_size, cfg.device
+        step = train_step_s("play_bc", hidden, cfg.play_bc.batch_size, cfg.device)
+        return CLI_STARTUP_S + cfg.play_bc.steps * step * _skip_factor(
+            cfg.play_bc.config_path, cfg.play_bc.overrides
         )
     if group == "train_lmp":
         default = 2048 if "paper" in cfg.lmp.config_path else 256
         hidden = _hidden(cfg.lmp.overrides, "decoder_hidden_size", default)
-        return CLI_STARTUP_S + cfg.lmp.steps * train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
+        step = train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
+        return CLI_STARTUP_S + cfg.lmp.steps * step * _skip_factor(cfg.lmp.config_path, cfg.lmp.overrides)
     if group == "eval":
         from lerobot_play.envs.playroom.tasks import TASK_NAMES
 
