@@ -20,6 +20,7 @@ import torch
 from torch import Tensor, nn
 
 from lerobot_play.datasets.features import ACTION, OBS_GOAL
+from lerobot_play.policies.common.decoding import decode_step, decode_window, head_input_size
 from lerobot_play.policies.common.discretized_logistic import (
     DiscretizedLogisticHead,
     DiscretizedLogisticMixture,
@@ -28,7 +29,7 @@ from lerobot_play.policies.common.goal_config import GoalConditionedConfig
 from lerobot_play.policies.common.goals import hindsight_goal, last_real_step, select_goal_dims
 from lerobot_play.policies.common.input_skip import make_input_skip
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
-from lerobot_play.policies.common.state_delta import StateDelta, decode_step, decode_window
+from lerobot_play.policies.common.state_delta import StateDelta
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
 
@@ -182,7 +183,7 @@ class GoalConditionedDecoder(nn.Module):
         )
         self.skip = make_input_skip(input_size, config.input_skip_size)
         self.head = DiscretizedLogisticHead(
-            config.decoder_hidden_size + delta_dim + config.input_skip_size,
+            head_input_size(config.decoder_hidden_size, self.delta, self.skip),
             config.action_dim,
             config.num_mixture_components,
             num_bins=config.num_action_bins,

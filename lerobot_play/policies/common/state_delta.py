@@ -29,12 +29,6 @@ import torch
 from torch import Tensor, nn
 
 if TYPE_CHECKING:
-    from lerobot_play.policies.common.discretized_logistic import (
-        DiscretizedLogisticHead,
-        DiscretizedLogisticMixture,
-    )
-    from lerobot_play.policies.common.input_skip import InputSkip
-    from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
     from lerobot_play.policies.common.windows import FrameTable
 
 _MIN_SPREAD = 1e-6
@@ -98,60 +92,6 @@ def fit_state_delta(delta: StateDelta | None, table: FrameTable, keys: Sequence[
     """Fit ``delta``'s scale to the within-episode differences of the training table's ``keys`` (no-op if None)."""
     if delta is not None:
         delta.fit(table.within_episode_differences(keys))
-
-
-def decode_window(
-    core: RecurrentCore,
-    head: DiscretizedLogisticHead,
-    delta: StateDelta | None,
-    inputs: Tensor,
-    states: Tensor,
-    previous: Tensor | None,
-    skip: InputSkip | None = None,
-) -> DiscretizedLogisticMixture:
-    """Teacher-forced pass over a window: ``inputs`` (B, T, F) into the core, its features into the head.
-
-    With ``delta``, the scaled changes of ``states`` (B, T, S) after ``previous`` (B, S; None: zero change at
-    t = 0) are appended to the core's inputs and to the head's features. With ``skip``
-    (:mod:`~lerobot_play.policies.common.input_skip`), the head also reads ``skip`` of the core's inputs.
-    """
-    change = None
-    if delta is not None:
-        change = delta.window(states, states[:, 0] if previous is None else previous)  # (B, T, S)
-        inputs = torch.cat([inputs, change], dim=-1)
-    features, _ = core(inputs)  # (B, T, H)
-    return head(_head_features(features, change, skip, inputs))
-
-
-def decode_step(
-    core: RecurrentCore,
-    head: DiscretizedLogisticHead,
-    delta: StateDelta | None,
-    inputs: Tensor,
-    change: Tensor | None,
-    rnn_state: RecurrentState,
-    skip: InputSkip | None = None,
-) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
-    """One acting step of :func:`decode_window`: ``inputs`` (B, F), the state ``change`` (B, S) or None."""
-    if (change is None) != (delta is None):
-        raise ValueError(
-            f"built with state_delta_input={delta is not None} but given "
-            f"{'no' if change is None else 'a'} state change"
-        )
-    if change is not None:
-        inputs = torch.cat([inputs, change], dim=-1)
-    features, rnn_state = core.step(inputs, rnn_state)  # (B, H)
-    return head(_head_features(features, change, skip, inputs)), rnn_state
-
-
-def _head_features(features: Tensor, change: Tensor | None, skip: InputSkip | None, inputs: Tensor) -> Tensor:
-    """``[h, change, skip(inputs)]`` (the parts that exist), the head's input."""
-    parts = [features]
-    if change is not None:
-        parts.append(change)
-    if skip is not None:
-        parts.append(skip(inputs))
-    return parts[0] if len(parts) == 1 else torch.cat(parts, dim=-1)
 
 
 class PreviousState:

@@ -22,19 +22,14 @@ from safetensors import safe_open
 from torch import Tensor, nn
 
 from lerobot_play.datasets.features import ACTION
+from lerobot_play.policies.common.decoding import decode_step, decode_window, head_input_size
 from lerobot_play.policies.common.discretized_logistic import (
     DiscretizedLogisticHead,
     DiscretizedLogisticMixture,
 )
 from lerobot_play.policies.common.input_skip import make_input_skip
 from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
-from lerobot_play.policies.common.state_delta import (
-    PreviousState,
-    StateDelta,
-    decode_step,
-    decode_window,
-    fit_state_delta,
-)
+from lerobot_play.policies.common.state_delta import PreviousState, StateDelta, fit_state_delta
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY, FrameTable
 from lerobot_play.policies.play_bc.configuration_play_bc import PlayBCConfig
@@ -215,12 +210,11 @@ class PlayBCNetwork(nn.Module):
         super().__init__()
         delta_dim = config.state_delta_dim
         self.delta = StateDelta(config.state_dim, config.input_clip) if delta_dim else None
-        self.core = RecurrentCore(
-            config.state_dim + delta_dim, config.rnn_hidden_size, config.rnn_num_layers, config.rnn_type
-        )
-        self.skip = make_input_skip(config.state_dim + delta_dim, config.input_skip_size)
+        core_input = config.state_dim + delta_dim
+        self.core = RecurrentCore(core_input, config.rnn_hidden_size, config.rnn_num_layers, config.rnn_type)
+        self.skip = make_input_skip(core_input, config.input_skip_size)
         self.head = DiscretizedLogisticHead(
-            config.rnn_hidden_size + delta_dim + config.input_skip_size,
+            head_input_size(config.rnn_hidden_size, self.delta, self.skip),
             config.action_dim,
             config.num_mixture_components,
             num_bins=config.num_action_bins,
