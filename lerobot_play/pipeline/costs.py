@@ -50,7 +50,8 @@ INPUT_SKIP_FACTOR = 1.4
 FRAMES_PER_HOUR = 30 * 3600
 
 
-def _hidden(overrides: list[str], key: str, default: int) -> int:
+def _policy_int(overrides: list[str], key: str, default: int) -> int:
+    """The integer ``--policy.<key>=N`` of ``overrides`` (the first such flag), else ``default``."""
     for flag in overrides:
         if flag.startswith(f"--policy.{key}="):
             return int(flag.split("=", 1)[1])
@@ -63,7 +64,7 @@ def _skip_factor(config_path: str, overrides: list[str]) -> float:
         size = int(json.loads(Path(config_path).read_text()).get("policy", {}).get("input_skip_size", 0))
     except (OSError, ValueError):
         size = 0
-    return INPUT_SKIP_FACTOR if _hidden(overrides, "input_skip_size", size) > 0 else 1.0
+    return INPUT_SKIP_FACTOR if _policy_int(overrides, "input_skip_size", size) > 0 else 1.0
 
 
 def train_step_s(policy: str, hidden: int, batch_size: int, device: str = "cpu") -> float:
@@ -85,7 +86,9 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
     if group == "train_play_bc":
         default = 2048 if "paper" in cfg.play_bc.config_path else 256
         hidden = int(
-            flags.get("policy.rnn_hidden_size", _hidden(cfg.play_bc.overrides, "rnn_hidden_size", default))
+            flags.get(
+                "policy.rnn_hidden_size", _policy_int(cfg.play_bc.overrides, "rnn_hidden_size", default)
+            )
         )
         step = train_step_s("play_bc", hidden, cfg.play_bc.batch_size, cfg.device)
         return CLI_STARTUP_S + cfg.play_bc.steps * step * _skip_factor(
@@ -93,7 +96,7 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         )
     if group == "train_lmp":
         default = 2048 if "paper" in cfg.lmp.config_path else 256
-        hidden = _hidden(cfg.lmp.overrides, "decoder_hidden_size", default)
+        hidden = _policy_int(cfg.lmp.overrides, "decoder_hidden_size", default)
         step = train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
         return CLI_STARTUP_S + cfg.lmp.steps * step * _skip_factor(cfg.lmp.config_path, cfg.lmp.overrides)
     if group == "eval":
