@@ -2,21 +2,10 @@
 
 from pathlib import Path
 
-import numpy as np
 import pytest
+from play_datasets import write_play_dataset
 
 import lerobot_play  # noqa: F401  (registers lmp, gcbc and the goal processor steps)
-from lerobot_play.datasets.features import (
-    ACTION,
-    ACTION_DIM,
-    ENV_DIM,
-    FPS,
-    OBS_ENV_STATE,
-    OBS_STATE,
-    SOURCE_KEY,
-    STATE_DIM,
-    dataset_features,
-)
 
 EPISODES = ((30, "human"), (50, "cloned"), (20, "random"), (60, "human"))
 """(length, source) of each episode of the shared test dataset: 160 frames."""
@@ -43,28 +32,9 @@ TINY_LMP = {
 
 
 def write_goal_dataset(root: Path, episodes=EPISODES, seed: int = 0) -> Path:
-    """A play dataset built with the project schema: ``observation.state[0]`` holds the absolute frame
-    index and ``observation.environment_state[0]`` the episode index; the rest are smooth random walks
-    and the actions a deterministic function of the state (learnable)."""
-    from lerobot.datasets import LeRobotDataset
-
-    rng = np.random.default_rng(seed)
-    ds = LeRobotDataset.create("local/lmp_test", FPS, dataset_features(), root=root, use_videos=False)
-    frame = 0
-    for episode, (length, source) in enumerate(episodes):
-        walk = np.cumsum(rng.normal(0.0, 0.05, (length, STATE_DIM + ENV_DIM)), axis=0)
-        for t in range(length):
-            state = walk[t, :STATE_DIM].astype(np.float32)
-            env = walk[t, STATE_DIM:].astype(np.float32)
-            state[0], env[0] = frame, episode
-            action = np.tanh(np.sin(3.0 * walk[t, 1 : 1 + ACTION_DIM] + t / 7.0)).astype(np.float32)
-            ds.add_frame(
-                {OBS_STATE: state, OBS_ENV_STATE: env, ACTION: action, SOURCE_KEY: source, "task": "play"}
-            )
-            frame += 1
-        ds.save_episode()
-    ds.finalize()
-    return root
+    """The shared play dataset of ``play_datasets`` with the episodes' lengths and sources of ``episodes``."""
+    lengths, sources = zip(*episodes, strict=True)
+    return write_play_dataset(root, lengths, seed, sources=list(sources), repo_id="local/lmp_test")
 
 
 @pytest.fixture(scope="session")

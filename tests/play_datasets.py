@@ -1,4 +1,5 @@
-"""Tiny real LeRobotDatasets for the policy tests (a uniquely named module: importable from any test dir)."""
+"""Tiny real LeRobotDatasets for the policy tests (a uniquely named module next to the root conftest, so
+importable from any test dir)."""
 
 from pathlib import Path
 
@@ -20,22 +21,31 @@ EPISODE_LENGTHS = (5, 40, 70, 90)
 """Short, medium and long episodes: windows get cut at episode ends."""
 
 
-def write_play_dataset(root: Path, episode_lengths=EPISODE_LENGTHS, seed: int = 0, features=None) -> Path:
+def write_play_dataset(
+    root: Path,
+    episode_lengths=EPISODE_LENGTHS,
+    seed: int = 0,
+    features=None,
+    sources=None,
+    repo_id: str = "local/policy_test",
+) -> Path:
     """A play dataset whose frames encode where they come from.
 
     ``observation.state[0]`` is the absolute frame index and ``observation.environment_state[0]`` the
     episode index (so tests can see what a window gathered); the other dims and the actions are smooth
     random walks, the actions being a deterministic function of the state so a model can learn them.
+    ``sources`` gives each episode's source (default: all ``"human"``).
     """
     from lerobot.datasets import LeRobotDataset
 
     rng = np.random.default_rng(seed)
     features = features or dataset_features()
-    ds = LeRobotDataset.create("local/policy_test", FPS, features, root=root, use_videos=False)
+    sources = sources or ["human"] * len(episode_lengths)
+    ds = LeRobotDataset.create(repo_id, FPS, features, root=root, use_videos=False)
     frame = 0
     state_dim = features[OBS_STATE]["shape"][0] if OBS_STATE in features else STATE_DIM
     env_dim = features[OBS_ENV_STATE]["shape"][0] if OBS_ENV_STATE in features else ENV_DIM
-    for episode, length in enumerate(episode_lengths):
+    for episode, (length, source) in enumerate(zip(episode_lengths, sources, strict=True)):
         walk = np.cumsum(rng.normal(0.0, 0.05, (length, state_dim + env_dim)), axis=0)
         for t in range(length):
             state = walk[t, :state_dim].astype(np.float32)
@@ -45,7 +55,7 @@ def write_play_dataset(root: Path, episode_lengths=EPISODE_LENGTHS, seed: int = 
             values = {OBS_STATE: state, OBS_ENV_STATE: env, ACTION: action}
             row = {key: values[key] for key in features if key in values}
             if SOURCE_KEY in features:
-                row[SOURCE_KEY] = "human"
+                row[SOURCE_KEY] = source
             ds.add_frame({**row, "task": "play"})
             frame += 1
         ds.save_episode()
