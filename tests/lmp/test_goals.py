@@ -48,6 +48,45 @@ def test_table_goal_is_the_last_real_state_of_the_window(tiny_policy, goal_datas
     )
 
 
+@pytest.mark.parametrize("policy_type", ["lmp", "gcbc"])
+def test_goal_lookahead_reaches_past_the_window_but_not_past_the_episode(
+    tiny_policy, goal_dataset_meta, policy_type
+):
+    """goal_lookahead=L: the goal is 0..L frames after the window's last real step, capped at its episode's end."""
+    lookahead = 25
+    policy = tiny_policy(policy_type, goal_lookahead=lookahead)
+    ends = torch.tensor(list(goal_dataset_meta.episodes["dataset_to_index"]))
+    starts = torch.arange(0, 150)  # every start that keeps a full-length window in the tiny dataset
+    batch = {"index": starts, **policy._source.table.frames(starts)}
+    torch.manual_seed(0)
+    windows = policy._source.windows(batch)
+    denorm = _frame_and_episode_columns(goal_dataset_meta)
+    goal_frames = torch.tensor([denorm(v) for v in windows.goal[:, 0].tolist()])
+    last = starts + windows.lengths - 1
+    episode_end = torch.stack([ends[ends > int(s)][0] for s in starts])
+    ahead = goal_frames - last
+    assert (ahead >= 0).all() and (ahead <= lookahead).all()
+    assert (goal_frames < episode_end).all()  # never a frame of the next episode
+    assert (goal_frames == episode_end - 1)[last + lookahead >= episode_end].float().mean() > 0.3  # capped
+    free = last + lookahead < episode_end - 1
+    assert len(torch.unique(ahead[free])) > lookahead // 2  # spread over the range, not a constant offset
+    # lookahead 0 is the paper's relabelling, with the same windows for the same seed
+    plain_policy = tiny_policy(policy_type)
+    torch.manual_seed(0)
+    plain = plain_policy._source.windows(batch)
+    assert torch.equal(plain.lengths, windows.lengths)
+    torch.testing.assert_close(
+        plain.goal, torch.stack([plain.states[b, n - 1] for b, n in enumerate(plain.lengths)])
+    )
+
+
+def test_goal_lookahead_must_not_be_negative():
+    from lerobot_play.policies.gcbc.configuration_gcbc import GCBCConfig
+
+    with pytest.raises(ValueError, match=r"GCBCConfig.goal_lookahead must be >= 0, got -1"):
+        GCBCConfig(goal_lookahead=-1)
+
+
 def test_env_goal_space_keeps_the_environment_dims(tiny_policy):
     policy = tiny_policy("gcbc", goal_space="env")
     assert policy.config.goal_dim == 11

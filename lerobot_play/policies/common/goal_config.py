@@ -37,6 +37,11 @@ class GoalConditionedConfig(PlayPolicyConfig):
         window_min_length: shortest training window in steps (Play-BC: 32; MCIL: 16).
         window_max_length: longest training window in steps (Play-BC: 64; MCIL: 32). A window that would
             run past its episode's end is cut there; its goal is its last real step.
+        goal_lookahead: how far past a window the hindsight goal may lie: the goal is the state ``k`` steps
+            after the window's last real step, ``k`` uniform in ``[0, goal_lookahead]`` and capped at the
+            episode's last frame. 0 (default): the window's last step, the paper's relabelling. Larger
+            values teach goals further ahead than one window (e.g. tasks longer than 64 steps) with the
+            same window cost.
         drop_n_last_frames: frames at the end of each episode that never start a window. Unset (None), it
             becomes ``window_min_length - 1`` (31 by default), so every window holds at least
             ``window_min_length`` real steps; set 0 to start windows everywhere (then short
@@ -71,6 +76,7 @@ class GoalConditionedConfig(PlayPolicyConfig):
     # Training windows (hindsight relabelled).
     window_min_length: int = 32
     window_max_length: int = 64
+    goal_lookahead: int = 0
     drop_n_last_frames: int | None = None
 
     # Acting.
@@ -109,6 +115,7 @@ class GoalConditionedConfig(PlayPolicyConfig):
         )
         for name in ("temperature", "optimizer_lr", "input_clip"):
             self._check(name, getattr(self, name) > 0, "> 0")
+        self._check("goal_lookahead", self.goal_lookahead >= 0, ">= 0")
         if self.drop_n_last_frames is None:
             self.drop_n_last_frames = self.window_min_length - 1
         self._check("drop_n_last_frames", self.drop_n_last_frames >= 0, ">= 0")

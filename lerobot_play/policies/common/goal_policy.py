@@ -128,14 +128,17 @@ class GoalWindowSource:
         self.table = load_frame_table(config, dataset_meta, dataset_stats)
 
     def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
-        """Windows starting at the batch's frames ``index`` (B,), each relabelled with its last real state."""
+        """Windows starting at the batch's frames ``index`` (B,), each relabelled with a later state of its episode:
+        its last real state, or with ``goal_lookahead`` one up to that many steps further."""
         if INDEX_KEY not in batch:
             raise KeyError(f"{self.config.type} training batch needs the absolute frame index {INDEX_KEY!r}")
         cfg = self.config
-        win = self.table.windows(batch[INDEX_KEY], cfg.window_min_length, cfg.window_max_length, generator)
+        win = self.table.windows(
+            batch[INDEX_KEY], cfg.window_min_length, cfg.window_max_length, generator, cfg.goal_lookahead
+        )
         check_table_matches(cfg.type, batch, {key: value[:, 0] for key, value in win.values.items()})
         states = state_input(cfg, win.values, window=True)  # (B, T, 19)
-        goal = hindsight_goal(win.last, cfg.goal_space).clamp(-cfg.input_clip, cfg.input_clip)  # (B, G)
+        goal = hindsight_goal(win.ahead, cfg.goal_space).clamp(-cfg.input_clip, cfg.input_clip)  # (B, G)
         previous = state_input(cfg, win.previous, window=False)  # (B, 19)
         return TrainingWindows(
             states=states, actions=win.values[ACTION], goal=goal, is_pad=win.is_pad, previous=previous

@@ -5,6 +5,9 @@ end, so the goal of a training window is the state at the window's **last real s
 :meth:`~lerobot_play.policies.common.windows.FrameTable.windows` are cut short where an episode ends and
 padded to the batch's longest window (padded slots repeat the last real frame); the goal is therefore
 read from ``WindowBatch.last`` (the gatherer's last-real-step values), never from slot ``T - 1``.
+With ``goal_lookahead = L > 0`` (not in the paper) the goal is read from ``WindowBatch.ahead`` instead:
+the state a random ``0..L`` steps after the window's last real step, inside the same episode, so that
+goals further away than one window (tasks longer than 64 steps) are seen in training.
 
 Goal spaces (config field ``goal_space``):
 

@@ -67,6 +67,8 @@ class WindowBatch:
         last: key -> (B, D) value at the last real step of each window (e.g. a hindsight goal).
         previous: key -> (B, D) value of the frame before each window's first step in its episode; the
             first step's own value where the window starts its episode.
+        ahead: key -> (B, D) value ``k`` frames after each window's last real step, ``k`` uniform in
+            ``[0, lookahead]`` and capped at the episode's last frame (``last`` itself for lookahead 0).
     """
 
     values: dict[str, Tensor]
@@ -74,6 +76,7 @@ class WindowBatch:
     lengths: Tensor
     last: dict[str, Tensor]
     previous: dict[str, Tensor]
+    ahead: dict[str, Tensor]
 
 
 class FrameTable:
@@ -162,13 +165,18 @@ class FrameTable:
         min_length: int,
         max_length: int,
         generator: torch.Generator | None = None,
+        lookahead: int = 0,
     ) -> WindowBatch:
         """Windows starting at absolute frames ``index`` (B,), of random length in [min_length, max_length].
 
-        A window is cut short where its episode ends; the batch is padded to its longest window.
+        A window is cut short where its episode ends; the batch is padded to its longest window. With
+        ``lookahead > 0``, ``WindowBatch.ahead`` holds the frame a random ``0..lookahead`` steps after each
+        window's last real step (the lengths are drawn first, so lookahead 0 draws the same windows).
         """
         if not 1 <= min_length <= max_length:
             raise ValueError(f"need 1 <= min_length <= max_length, got {min_length} and {max_length}")
+        if lookahead < 0:
+            raise ValueError(f"lookahead must be >= 0, got {lookahead}")
         rows = self._rows(index)  # (B,)
         device = rows.device
         wanted = torch.randint(min_length, max_length + 1, rows.shape, generator=generator, device="cpu")
@@ -182,7 +190,15 @@ class FrameTable:
         last = {key: col[last_rows] for key, col in self.columns.items()}  # (B, D)
         prev_rows = self.previous_rows(rows)  # (B,)
         previous = {key: col[prev_rows] for key, col in self.columns.items()}  # (B, D)
-        return WindowBatch(values=values, is_pad=is_pad, lengths=lengths, last=last, previous=previous)
+        ahead = last
+        if lookahead > 0:
+            extra = torch.randint(0, lookahead + 1, rows.shape, generator=generator, device="cpu").to(device)
+            episode_last = self.episode_end[rows] - self.first_index - 1  # (B,) the episode's last row
+            ahead_rows = torch.minimum(last_rows + extra, episode_last)  # (B,)
+            ahead = {key: col[ahead_rows] for key, col in self.columns.items()}  # (B, D)
+        return WindowBatch(
+            values=values, is_pad=is_pad, lengths=lengths, last=last, previous=previous, ahead=ahead
+        )
 
     def previous_rows(self, rows: Tensor) -> Tensor:
         """Row of the frame before each of ``rows`` (B,) in its episode; the row itself at an episode start."""
