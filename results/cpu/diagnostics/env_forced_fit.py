@@ -27,15 +27,13 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from lerobot.policies.factory import make_pre_post_processors
+from goal_checkpoint import act, load_goal_policy
 
 from lerobot_play.datasets import features as F  # noqa: N812
 from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
-from lerobot_play.policies.gcbc.modeling_gcbc import GCBCPolicy
-from lerobot_play.policies.lmp.modeling_lmp import LMPPolicy
 
 STEPS = 240
 DIMS = {"x": [0], "y": [1], "z": [2], "fingers": [7]}
@@ -63,15 +61,7 @@ def _solver_run(task: str, inst, seed: int) -> tuple[list[dict], np.ndarray, np.
 
 def _policy_actions(policy, pre, post, observations: list[dict], goals: np.ndarray) -> np.ndarray:
     policy.reset()
-    out = []
-    for obs, goal in zip(observations[:-1], goals, strict=True):
-        batch = {
-            F.OBS_STATE: torch.as_tensor(obs[F.ENV_KEY_STATE]).unsqueeze(0),
-            F.OBS_ENV_STATE: torch.as_tensor(obs[F.ENV_KEY_ENV_STATE]).unsqueeze(0),
-            F.OBS_GOAL: torch.as_tensor(goal).unsqueeze(0),
-        }
-        with torch.no_grad():
-            out.append(post(policy.select_action(pre(batch)))[0].numpy())
+    out = [act(policy, pre, post, obs, goal) for obs, goal in zip(observations[:-1], goals, strict=True)]
     return np.asarray(out, dtype=np.float32)
 
 
@@ -91,16 +81,15 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    kind = (args.checkpoint / "config.json").read_text()
-    cls = LMPPolicy if '"type": "lmp"' in kind else GCBCPolicy
-    policy = cls.from_pretrained(args.checkpoint).eval()
+    policy, pre, post = load_goal_policy(args.checkpoint)
     policy.config.action_selection = "mean"
-    if cls is LMPPolicy:
+    if policy.config.type == "lmp":
         policy.config.plan_selection = "mean"
-    pre, post = make_pre_post_processors(policy.config, pretrained_path=str(args.checkpoint))
     suite = load_suite()
     header = " ".join(f"{d:>5s}" for d in DIMS)
-    print(f"{'task':20s} {'steps':>5s} | env goal 1st half: {header} | 2nd half: {header} | hindsight: {header}")
+    print(
+        f"{'task':20s} {'steps':>5s} | env goal 1st half: {header} | 2nd half: {header} | hindsight: {header}"
+    )
     pooled = {"env1": ([], []), "env2": ([], []), "hind": ([], [])}
     for task in TASK_NAMES:
         rows = {k: ([], []) for k in pooled}
@@ -109,7 +98,9 @@ def main() -> None:
             observations, actions, env_goal = _solver_run(task, inst, seed=i)
             n = len(actions)
             lengths.append(n)
-            states = np.stack([np.concatenate([o[F.ENV_KEY_STATE], o[F.ENV_KEY_ENV_STATE]]) for o in observations])
+            states = np.stack(
+                [np.concatenate([o[F.ENV_KEY_STATE], o[F.ENV_KEY_ENV_STATE]]) for o in observations]
+            )
             ahead = np.minimum(np.arange(n) + args.hindsight, n)
             p_env = _policy_actions(policy, pre, post, observations, np.repeat(env_goal[None], n, axis=0))
             p_hind = _policy_actions(policy, pre, post, observations, states[ahead].astype(np.float32))
@@ -127,7 +118,10 @@ def main() -> None:
             pooled[key][0].append(p)
             pooled[key][1].append(y)
             cells.append(_corr(p, y))
-        print(f"{task:20s} {int(np.mean(lengths)):5d} | {cells[0]:>36s} | {cells[1]:>23s} | {cells[2]:>23s}", flush=True)
+        print(
+            f"{task:20s} {int(np.mean(lengths)):5d} | {cells[0]:>36s} | {cells[1]:>23s} | {cells[2]:>23s}",
+            flush=True,
+        )
     cells = [_corr(np.concatenate(p), np.concatenate(y)) for p, y in pooled.values()]
     print(f"{'all':20s} {'':5s} | {cells[0]:>36s} | {cells[1]:>23s} | {cells[2]:>23s}")
 

@@ -21,7 +21,8 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from lerobot.policies.factory import make_pre_post_processors
+from goal_checkpoint import act as policy_act
+from goal_checkpoint import load_goal_policy
 from safetensors.torch import load_file
 
 from lerobot_play.datasets import features as F  # noqa: N812
@@ -29,8 +30,6 @@ from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
-from lerobot_play.policies.gcbc.modeling_gcbc import GCBCPolicy
-from lerobot_play.policies.lmp.modeling_lmp import LMPPolicy
 
 STEPS = 240
 MOVED_STD = 0.1
@@ -68,25 +67,14 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    kind = (args.checkpoint / "config.json").read_text()
-    cls = LMPPolicy if '"type": "lmp"' in kind else GCBCPolicy
-    policy = cls.from_pretrained(args.checkpoint).eval()
-    pre, post = make_pre_post_processors(policy.config, pretrained_path=str(args.checkpoint))
+    policy, pre, post = load_goal_policy(args.checkpoint)
     std = _env_std(args.checkpoint).astype(np.float64)
     suite = load_suite()
 
     def policy_actor(task, seed, obs):
         policy.reset()
 
-        def act(obs):
-            batch = {
-                F.OBS_STATE: torch.as_tensor(obs[F.ENV_KEY_STATE]).unsqueeze(0),
-                F.OBS_ENV_STATE: torch.as_tensor(obs[F.ENV_KEY_ENV_STATE]).unsqueeze(0),
-                F.OBS_GOAL: torch.as_tensor(obs[F.ENV_KEY_GOAL]).unsqueeze(0),
-            }
-            return post(policy.select_action(pre(batch)))[0].numpy()
-
-        return act
+        return lambda obs: policy_act(policy, pre, post, obs)
 
     def solver_actor(task, seed, obs):
         solver = make_solver(task, rng=np.random.default_rng(seed))
