@@ -1,0 +1,82 @@
+"""A goal-conditioned checkpoint's closed-loop rollout next to the scripted solver's, every 12 steps.
+
+One held-out suite instance (default 0) of one task, instance start, 240 steps, the checkpoint's own action
+selection (sampling by default), torch seed 0. Printed for each: the goal, then every 12 steps the 19-D
+state (robot 8, environment 11) and the 8-D action, and the step of success if any.
+
+    python results/cpu/diagnostics/trace_rollout.py CHECKPOINT_DIR TASK [--instance 0]
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import torch
+from goal_checkpoint import act, load_goal_policy
+
+from lerobot_play.datasets import features as F  # noqa: N812
+from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.solvers import make_solver
+from lerobot_play.envs.playroom.suite import load_suite
+
+STEPS, EVERY = 240, 12
+
+
+def _rollout(
+    task: str, instance, actor
+) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]], int | None]:
+    env = PlayroomEnv(task=task, instances=[instance], max_episode_steps=STEPS, render_mode=None)
+    obs, _ = env.reset(seed=0)
+    step_fn = actor(obs)
+    rows, success_at = [], None
+    for t in range(STEPS):
+        action = step_fn(obs)
+        rows.append((np.concatenate([obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]]), action))
+        obs, _, terminated, truncated, info = env.step(action)
+        if info["is_success"]:
+            success_at = t
+            break
+        if terminated or truncated:
+            break
+    goal = env.goal.copy()
+    env.close()
+    return goal, rows, success_at
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("checkpoint", type=Path)
+    parser.add_argument("task")
+    parser.add_argument("--instance", type=int, default=0)
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    torch.manual_seed(0)
+    policy, pre, post = load_goal_policy(args.checkpoint)
+    instance = load_suite()[args.task][args.instance]
+    np.set_printoptions(precision=3, suppress=True, linewidth=200)
+
+    def solver_actor(obs):
+        solver = make_solver(args.task, rng=np.random.default_rng(0))
+        solver.reset(obs)
+        return solver.act
+
+    def policy_actor(obs):
+        policy.reset()
+        return lambda o: act(policy, pre, post, o)
+
+    for name, actor in (("solver", solver_actor), ("policy", policy_actor)):
+        goal, rows, success_at = _rollout(args.task, instance, actor)
+        print(f"{name} goal {goal}")
+        for t in range(0, len(rows), EVERY):
+            state, action = rows[t]
+            print(f"{t:3d} s {state} | a {action}")
+        print(
+            f"{name}: "
+            + (f"SUCCESS at step {success_at}" if success_at is not None else f"no success in {STEPS}")
+        )
+
+
+if __name__ == "__main__":
+    main()
