@@ -1,0 +1,148 @@
+"""Where a Playroom physics step goes, and what MuJoCo's solver options would save (issue #3's recording speed).
+
+An untimed pass records, under the scripted play operator (manipulation, contacts), the physics state and
+actuator targets before every 30 Hz control step. Then, on exactly those states:
+
+1. ``baseline``: ``mj_step(nstep=16)`` with the shipped options (Newton, elliptic cones, implicitfast);
+2. the per-substep cost of each stage of ``mj_step`` (``mj_fwdPosition`` incl. collision, ``mj_collision``
+   alone, ``mj_fwdVelocity``, ``mj_fwdActuation``, ``mj_fwdAcceleration``, ``mj_fwdConstraint``,
+   ``mj_implicit``), and the mean number of contacts and solver iterations;
+3. each option variant (one ``mjOption`` field changed on a fresh copy of the model), timed the same way,
+   with the largest joint-position difference from the baseline after one control step (0 = same physics).
+
+Prints us per control step for each, and ``speedup=<baseline / variant>``. The last line is
+``best_exact_speedup=<largest speed-up among variants whose qpos differs by < 1e-9>``.
+
+Usage: ``.venv/bin/python benchmarks/physics_options.py [--frames=1800] [--seed=0]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+
+import mujoco
+import numpy as np
+
+from lerobot_play.datasets import features as F  # noqa: N812
+from lerobot_play.datasets.human_play import make_play_env, stream_seed
+from lerobot_play.envs.playroom.physics import SCENE_XML
+from lerobot_play.operators.play_operator import PlayOperator
+
+SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
+VARIANTS = {
+    "tolerance=1e-6": ("tolerance", 1e-6),
+    "iterations=10": ("iterations", 10),
+    "ls_iterations=5": ("ls_iterations", 5),
+    "cone=pyramidal": ("cone", mujoco.mjtCone.mjCONE_PYRAMIDAL),
+    "solver=CG": ("solver", mujoco.mjtSolver.mjSOL_CG),
+    "integrator=Euler": ("integrator", mujoco.mjtIntegrator.mjINT_EULER),
+    "jacobian=sparse": ("jacobian", mujoco.mjtJacobian.mjJAC_SPARSE),
+    "jacobian=dense": ("jacobian", mujoco.mjtJacobian.mjJAC_DENSE),
+}
+STAGES = {
+    "fwdPosition (incl. collision)": mujoco.mj_fwdPosition,
+    "fwdVelocity": mujoco.mj_fwdVelocity,
+    "fwdActuation": mujoco.mj_fwdActuation,
+    "fwdAcceleration": mujoco.mj_fwdAcceleration,
+    "fwdConstraint": mujoco.mj_fwdConstraint,
+    "implicit": mujoco.mj_implicit,
+}
+
+
+def record_states(frames: int, seed: int) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """(frames, state) and (frames, nu) before each control step of operator play; mean ncon, solver iters."""
+    env = make_play_env()
+    physics = env.unwrapped.physics
+    model, data = physics.model, physics.data
+    op = PlayOperator(seed=stream_seed(seed, 0))
+    obs, _ = env.reset(seed=int(np.random.default_rng(stream_seed(seed, 0)).integers(2**31)))
+    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    states = np.empty((frames, mujoco.mj_stateSize(model, SPEC)))
+    ctrls = np.empty((frames, model.nu))
+    ncon, niter = [], []
+    for i in range(frames):
+        action = op.act(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+        mujoco.mj_getState(model, data, states[i], SPEC)
+        obs, _, terminated, _, _ = env.step(action)
+        ctrls[i] = data.ctrl  # the targets the env computed for this step
+        ncon.append(data.ncon)
+        niter.append(int(data.solver_niter[0]))
+        if terminated:
+            raise RuntimeError(f"play ended at frame {i} during the benchmark")
+    env.close()
+    return states, ctrls, float(np.mean(ncon)), float(np.mean(niter))
+
+
+def time_steps(
+    model, data, states: np.ndarray, ctrls: np.ndarray, n_substeps: int
+) -> tuple[float, np.ndarray]:
+    """Mean us per control step over the recorded states, and the qpos after each step."""
+    total, qpos = 0.0, np.empty((len(states), model.nq))
+    for i, (state, ctrl) in enumerate(zip(states, ctrls, strict=True)):
+        mujoco.mj_setState(model, data, state, SPEC)
+        data.ctrl[:] = ctrl
+        t0 = time.perf_counter()
+        mujoco.mj_step(model, data, n_substeps)
+        total += time.perf_counter() - t0
+        qpos[i] = data.qpos
+    return total / len(states) * 1e6, qpos
+
+
+def time_stages(model, data, states: np.ndarray, ctrls: np.ndarray, n_substeps: int) -> dict[str, float]:
+    """Mean us per substep of each stage of mj_step (implicitfast), running the 16 substeps of every 4th
+    recorded control step stage by stage, and of mj_collision alone at those control steps."""
+    totals = dict.fromkeys([*STAGES, "  of which collision"], 0.0)
+    count = 0
+    for state, ctrl in zip(states[::4], ctrls[::4], strict=True):
+        mujoco.mj_setState(model, data, state, SPEC)
+        data.ctrl[:] = ctrl
+        for _ in range(n_substeps):  # the stages in order are one implicitfast substep
+            for name, stage in STAGES.items():
+                t0 = time.perf_counter()
+                stage(model, data)
+                totals[name] += time.perf_counter() - t0
+            count += 1
+    for state in states[::4]:  # collision alone, on its own pass: it resets the arena that the stages use
+        mujoco.mj_setState(model, data, state, SPEC)
+        mujoco.mj_kinematics(model, data)
+        t0 = time.perf_counter()
+        mujoco.mj_collision(model, data)
+        totals["  of which collision"] += (time.perf_counter() - t0) * n_substeps
+    return {name: t / count * 1e6 for name, t in totals.items()}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=1800)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    print(f"machine: {platform.processor() or platform.machine()}, mujoco {mujoco.__version__}")
+    states, ctrls, ncon, niter = record_states(args.frames, args.seed)
+    model = mujoco.MjModel.from_xml_path(str(SCENE_XML))
+    data = mujoco.MjData(model)
+    n_substeps = round(1.0 / F.FPS / model.opt.timestep)
+    print(
+        f"{args.frames} control steps of operator play, {n_substeps} substeps each, "
+        f"mean contacts {ncon:.2f}, mean Newton iterations {niter:.2f}"
+    )
+    base_us, base_q = time_steps(model, data, states, ctrls, n_substeps)
+    print(f"baseline: {base_us:.1f} us per control step (mj_step x {n_substeps})")
+    for name, us in time_stages(model, data, states, ctrls, n_substeps).items():
+        print(f"  {name:32s} {us:6.2f} us per substep")
+    best_exact = 1.0
+    for name, (field, value) in VARIANTS.items():
+        variant = mujoco.MjModel.from_xml_path(str(SCENE_XML))
+        setattr(variant.opt, field, value)
+        us, qpos = time_steps(variant, mujoco.MjData(variant), states, ctrls, n_substeps)
+        diff = float(np.abs(qpos - base_q).max())
+        speedup = base_us / us
+        if diff < 1e-9:
+            best_exact = max(best_exact, speedup)
+        print(f"{name:18s} {us:7.1f} us  speedup={speedup:.2f}  max|dqpos|={diff:.1e}")
+    print(f"best_exact_speedup={best_exact:.2f}")
+
+
+if __name__ == "__main__":
+    main()
