@@ -1,0 +1,47 @@
+"""Markdown tables of 18-task success over seeds, from stock ``lerobot-eval`` JSON files.
+
+    python seeds_table.py NAME=EVAL_INFO[,EVAL_INFO...] [NAME=...]
+
+Prints, per NAME: the seeds' 18-task success (mean +- sample std, and each seed's), then a per-task
+table (successes over all seeds' episodes). Uses the pipeline report's own reader
+(``lerobot_play.pipeline.results.model_result``).
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+from pathlib import Path
+
+from lerobot_play.pipeline.results import model_result
+
+
+def main(groups: list[str]) -> None:
+    results = {}
+    for group in groups:
+        name, paths = group.split("=", 1)
+        results[name] = [model_result(Path(p)) for p in paths.split(",")]
+    print("| model | seeds | 18-task success % (mean +- std) | per seed (successes / episodes) |")
+    print("|---|---:|---:|---|")
+    for name, models in results.items():
+        scores = [m["success"] for m in models]
+        std = statistics.stdev(scores) if len(scores) > 1 else 0.0
+        per_seed = ", ".join(
+            f"{sum(t['successes'] for t in m['tasks'].values())}/{sum(t['episodes'] for t in m['tasks'].values())}"
+            for m in models
+        )
+        print(f"| {name} | {len(models)} | {statistics.fmean(scores):.1f} +- {std:.1f} | {per_seed} |")
+    print()
+    print("| task | " + " | ".join(results) + " |")
+    print("|---|" + "---:|" * len(results))
+    for task in results[next(iter(results))][0]["tasks"]:
+        cells = []
+        for models in results.values():
+            wins = sum(m["tasks"][task]["successes"] for m in models)
+            episodes = sum(m["tasks"][task]["episodes"] for m in models)
+            cells.append(f"{wins}/{episodes}")
+        print(f"| {task} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
