@@ -141,11 +141,25 @@ def load_play(roots: list[Path]) -> list[SourcePlay]:
             pick = sources == source
             found.append((root, source, states[pick], cols[EPISODE_KEY][pick]))
     repeats = Counter(source for _, source, _, _ in found)
+    labels = _unique(
+        [_label(root, source) if repeats[source] > 1 else source for root, source, _, _ in found]
+    )
     plays = [
-        SourcePlay(_label(root, source) if repeats[source] > 1 else source, states, episodes)
-        for root, source, states, episodes in found
+        SourcePlay(label, states, episodes)
+        for label, (_, _, states, episodes) in zip(labels, found, strict=True)
     ]
     return sorted(plays, key=lambda p: p.label != HUMAN)  # stable: human first, others in order
+
+
+def _unique(labels: list[str]) -> list[str]:
+    """The labels, each one that still repeats (e.g. two runs' ``shard-00000``) numbered ``#1``, ``#2``, ..."""
+    counts, seen, out = Counter(labels), Counter(), []
+    for label in labels:
+        if counts[label] > 1:
+            seen[label] += 1
+            label = f"{label} #{seen[label]}"
+        out.append(label)
+    return out
 
 
 def _label(root: Path, source: str) -> str:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -75,6 +76,19 @@ def test_events_tasks_and_coverage_per_source(datasets):
 def test_merged_human_frames_are_not_counted_twice(datasets):
     plays = load_play([datasets / "human", datasets / "human"])
     assert [p.label for p in plays] == ["human"]
+
+
+def test_same_named_datasets_of_one_source_get_distinct_labels(datasets, tmp_path, capsys):
+    """Two runs' shards share a directory name (shard-00000): each is still its own row and curve."""
+    for run in ("a", "b"):
+        shutil.copytree(datasets / "other", tmp_path / run / "shard-00000")
+    roots = [datasets / "human", tmp_path / "a" / "shard-00000", tmp_path / "b" / "shard-00000"]
+    labels = [p.label for p in load_play(roots)]
+    assert labels[0] == "human" and len(set(labels)) == len(labels) == 5  # human + (cloned, random) x 2
+    assert "cloned (shard-00000) #1" in labels and "cloned (shard-00000) #2" in labels
+    cli_main(["play-stats", *map(str, roots)])
+    text = capsys.readouterr().out
+    assert text.count("| cloned (shard-00000) #") == 4  # 2 header columns + 2 coverage rows
 
 
 def test_cli_prints_the_table_and_writes_json(datasets, tmp_path, capsys):
