@@ -27,6 +27,7 @@ import numpy as np
 
 from lerobot_play.datasets import features as F  # noqa: N812
 from lerobot_play.datasets.human_play import make_play_env, stream_seed
+from lerobot_play.envs.playroom.layout import N_SUBSTEPS
 from lerobot_play.envs.playroom.physics import SCENE_XML
 from lerobot_play.operators.play_operator import PlayOperator
 
@@ -122,7 +123,7 @@ def main() -> None:
     states, ctrls, ncon, niter = record_states(args.frames, args.seed)
     model = mujoco.MjModel.from_xml_path(str(SCENE_XML))
     data = mujoco.MjData(model)
-    n_substeps = round(1.0 / F.FPS / model.opt.timestep)
+    n_substeps = N_SUBSTEPS
     print(
         f"{args.frames} control steps of operator play, {n_substeps} substeps each, "
         f"mean contacts {ncon:.2f}, mean Newton iterations {niter:.2f}"
