@@ -28,35 +28,26 @@ from pathlib import Path
 import numpy as np
 import torch
 from goal_checkpoint import act, load_goal_policy
+from suite_rollout import rollout
 
 from lerobot_play.datasets import features as F  # noqa: N812
-from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
 
-STEPS = 240
 DIMS = {"x": [0], "y": [1], "z": [2], "fingers": [7]}
 
 
 def _solver_run(task: str, inst, seed: int) -> tuple[list[dict], np.ndarray, np.ndarray]:
     """The observations and actions of one solver run from the instance's start, and the env goal."""
-    env = PlayroomEnv(task=task, instances=[inst], max_episode_steps=STEPS, render_mode=None)
-    obs, _ = env.reset(seed=0)
-    solver = make_solver(task, rng=np.random.default_rng(seed))
-    solver.reset(obs)
-    observations, actions = [], []
-    for _ in range(STEPS):
-        action = solver.act(obs)
-        observations.append(obs)
-        actions.append(action)
-        obs, _, terminated, truncated, info = env.step(action)
-        if info["is_success"] or terminated or truncated:
-            break
-    observations.append(obs)
-    goal = env.goal.astype(np.float32)
-    env.close()
-    return observations, np.asarray(actions, dtype=np.float32), goal
+
+    def make_step(obs: dict):
+        solver = make_solver(task, rng=np.random.default_rng(seed))
+        solver.reset(obs)
+        return solver.act
+
+    run = rollout(task, inst, make_step)
+    return run.observations, run.actions, run.goal.astype(np.float32)
 
 
 def _policy_actions(policy, pre, post, observations: list[dict], goals: np.ndarray) -> np.ndarray:

@@ -17,6 +17,7 @@ success count.
 from __future__ import annotations
 
 import argparse
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -24,14 +25,13 @@ import torch
 from goal_checkpoint import act as policy_act
 from goal_checkpoint import load_goal_policy
 from safetensors.torch import load_file
+from suite_rollout import rollout
 
 from lerobot_play.datasets import features as F  # noqa: N812
-from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
 
-STEPS = 240
 MOVED_STD = 0.1
 
 
@@ -41,23 +41,6 @@ def _env_std(checkpoint: Path) -> np.ndarray:
         stats = load_file(path)
         return stats[f"{F.OBS_ENV_STATE}.std"].numpy()
     raise FileNotFoundError(f"no normalizer stats in {checkpoint}")
-
-
-def _rollout(
-    env: PlayroomEnv, make_actor, task: str, seed: int
-) -> tuple[np.ndarray, bool, np.ndarray, np.ndarray]:
-    """Start state (19,), success, the (T, 19) states after each step, and the goal (19,)."""
-    obs, _ = env.reset(seed=0)
-    start = np.concatenate([obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]]).astype(np.float64)
-    states, success = [], False
-    act = make_actor(task, seed, obs)
-    for _ in range(STEPS):
-        obs, _, terminated, truncated, info = env.step(act(obs))
-        states.append(np.concatenate([obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]]))
-        success |= bool(info["is_success"])
-        if terminated or truncated:
-            break
-    return start, success, np.asarray(states, dtype=np.float64), env.goal.astype(np.float64)
 
 
 def main() -> None:
@@ -102,9 +85,9 @@ def main() -> None:
         for name, act in actors.items():
             closed, reach, wins = [], [], 0
             for i, inst in enumerate(suite[task][: args.instances]):
-                env = PlayroomEnv(task=task, instances=[inst], max_episode_steps=STEPS, render_mode=None)
-                start, success, states, goal = _rollout(env, act, task, seed=i)
-                env.close()
+                run = rollout(task, inst, partial(act, task, i))
+                states, goal, success = run.states(), run.goal, run.success_at is not None
+                start, states = states[0], states[1:]
                 ee = np.linalg.norm(states[:, :3] - goal[:3], axis=1)  # (T,) m
                 reach.append(1.0 - ee.min() / np.linalg.norm(start[:3] - goal[:3]))
                 wins += success

@@ -15,34 +15,12 @@ from pathlib import Path
 import numpy as np
 import torch
 from goal_checkpoint import act, load_goal_policy
+from suite_rollout import STEPS, rollout
 
-from lerobot_play.datasets import features as F  # noqa: N812
-from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.suite import load_suite
 
-STEPS, EVERY = 240, 12
-
-
-def _rollout(
-    task: str, instance, actor
-) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]], int | None]:
-    env = PlayroomEnv(task=task, instances=[instance], max_episode_steps=STEPS, render_mode=None)
-    obs, _ = env.reset(seed=0)
-    step_fn = actor(obs)
-    rows, success_at = [], None
-    for t in range(STEPS):
-        action = step_fn(obs)
-        rows.append((np.concatenate([obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]]), action))
-        obs, _, terminated, truncated, info = env.step(action)
-        if info["is_success"]:
-            success_at = t
-            break
-        if terminated or truncated:
-            break
-    goal = env.goal.copy()
-    env.close()
-    return goal, rows, success_at
+EVERY = 12
 
 
 def main() -> None:
@@ -67,14 +45,18 @@ def main() -> None:
         return lambda o: act(policy, pre, post, o)
 
     for name, actor in (("solver", solver_actor), ("policy", policy_actor)):
-        goal, rows, success_at = _rollout(args.task, instance, actor)
-        print(f"{name} goal {goal}")
-        for t in range(0, len(rows), EVERY):
-            state, action = rows[t]
-            print(f"{t:3d} s {state} | a {action}")
+        run = rollout(args.task, instance, actor)
+        print(f"{name} goal {run.goal}")
+        states = run.states()
+        for t in range(0, len(run.actions), EVERY):
+            print(f"{t:3d} s {states[t]} | a {run.actions[t]}")
         print(
             f"{name}: "
-            + (f"SUCCESS at step {success_at}" if success_at is not None else f"no success in {STEPS}")
+            + (
+                f"SUCCESS at step {run.success_at}"
+                if run.success_at is not None
+                else f"no success in {STEPS}"
+            )
         )
 
 
