@@ -7,7 +7,13 @@ holds; runs that fail within 240 steps are dropped. The data is task-directed an
 goal-conditioned learner that cannot imitate it will not learn from play either. Goals for GCBC/LMP come
 from hindsight relabelling as usual (the last state of each training window).
 
-    python results/cpu/diagnostics/solver_demos.py OUTPUT_DIR --per_task 30
+``--position_noise=STD`` records DART-style demonstrations (Laskey et al. 2017): the executed position
+action gets i.i.d. Gaussian noise of STD m/step (seeded by the episode seed), the recorded action is the
+solver's own, and after each step the solver's target mirror is set to the controller's true position
+target, so the solver corrects the perturbation it sees. The data then shows recoveries from states just
+off the solver's path, which clean demonstrations never visit.
+
+    python results/cpu/diagnostics/solver_demos.py OUTPUT_DIR --per_task 30 [--position_noise 0.004]
 """
 
 from __future__ import annotations
@@ -28,16 +34,25 @@ STRIDE = 1_000
 MAX_STEPS = 240
 
 
-def record_demo(env: PlayroomEnv, writer: PlayDatasetWriter, task: str, seed: int) -> bool:
+def record_demo(
+    env: PlayroomEnv, writer: PlayDatasetWriter, task: str, seed: int, position_noise: float = 0.0
+) -> bool:
     """One solver run from ``env.reset(seed=seed)``; committed if the task succeeds, else discarded."""
     obs, _ = env.reset(seed=seed)
     solver = make_solver(task, rng=np.random.default_rng(seed))
     solver.reset(obs)
+    noise_rng = np.random.default_rng([seed, 1])
     writer.start_episode(seed=seed)
     for _ in range(MAX_STEPS):
         action = solver.act(obs)
         writer.add_frame(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE], action)
-        obs, _, terminated, _, info = env.step(action)
+        executed = action
+        if position_noise > 0:
+            executed = action.copy()
+            executed[:3] += noise_rng.normal(0.0, position_noise, 3).astype(np.float32)
+        obs, _, terminated, _, info = env.step(executed)
+        if position_noise > 0:
+            solver.mover.target = env.controller.target_pos.copy()
         if terminated:
             break
         if info["is_success"]:
@@ -51,7 +66,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("output_dir")
     parser.add_argument("--per_task", type=int, default=30)
+    parser.add_argument("--position_noise", type=float, default=0.0)
     args = parser.parse_args()
+    if args.position_noise < 0:
+        parser.error(f"--position_noise: expected a std >= 0 (m/step), got {args.position_noise}")
     counts = {}
     with (
         PlayDatasetWriter(args.output_dir, "local/solver_demos", producer="solver_demos") as writer,
@@ -65,7 +83,7 @@ def main() -> None:
             for k in range(3 * args.per_task):
                 if ok == args.per_task:
                     break
-                ok += record_demo(env, writer, task, BASE_SEED + index * STRIDE + k)
+                ok += record_demo(env, writer, task, BASE_SEED + index * STRIDE + k, args.position_noise)
             bar.update(ok)
             counts[task] = ok
             env.close()
