@@ -9,6 +9,12 @@ Seeds: the run's ``seed`` and the number of episodes already in the dataset (non
 make one ``numpy.random.SeedSequence``; its first word seeds the operator and the env's scene resets and
 is stored per frame as ``episode_seed``. Re-running with the same seed reproduces the same data; a
 resumed run continues with new data instead of repeating the old.
+
+Execution noise (``execution_noise``, DART): the robot executes the operator's position action plus
+Gaussian noise, the dataset stores the operator's action, and the operator sees where the controller's
+target really went, so the data shows corrections from states just off the operator's path. A person's
+play is full of such corrections; a script's is not, and policies cloned from clean scripted data drift
+off it and never recover (see ``docs/results/execution_noise.md``).
 """
 
 from __future__ import annotations
@@ -30,6 +36,10 @@ STUCK_S = 45.0
 """Reset the scene when the block has not moved for this long (s)."""
 STUCK_DIST = 0.01
 """Block displacement that counts as moving (m)."""
+MAX_EXECUTION_NOISE = float(F.ACTION_HIGH[0])
+"""Largest accepted ``execution_noise`` std: the position action bound (m per step)."""
+NOISE_STREAM = 1
+"""Second word of the execution-noise RNG's seed (the first is the stream seed)."""
 
 
 @dataclass
@@ -71,6 +81,7 @@ def record_play(
     env=None,
     operator_factory: Callable[[int], object] | None = None,
     progress: Callable[[int], None] | None = None,
+    execution_noise: float = 0.0,
 ) -> RecordStats:
     """Record ``total_frames`` committed frames of operator play into ``writer``.
 
@@ -83,9 +94,14 @@ def record_play(
         operator_factory: ``seed -> operator`` with ``reset(agent_pos, env_state)``, ``act(...)`` and
             ``new_behaviour`` (True when the last action started a new behaviour) (default :class:`~lerobot_play.operators.play_operator.PlayOperator`).
         progress: called with the number of frames stepped since the last call.
+        execution_noise: std (m per step) of Gaussian noise added to the *executed* position action (DART,
+            Laskey et al. 2017); the dataset keeps the operator's own action, and the operator is re-synced
+            to the controller's true target after every step, so its next action corrects the slip. 0 = off.
     """
     if total_frames < 1 or episode_frames < 1:
         raise ValueError(f"total_frames={total_frames} and episode_frames={episode_frames} must be >= 1")
+    if not 0.0 <= execution_noise <= MAX_EXECUTION_NOISE:
+        raise ValueError(f"execution_noise={execution_noise}: expected 0..{MAX_EXECUTION_NOISE} (m per step)")
     if operator_factory is None:
         from lerobot_play.operators.play_operator import PlayOperator
 
@@ -93,6 +109,10 @@ def record_play(
     env = env if env is not None else make_play_env(writer.camera_names)
     sseed = stream_seed(seed, writer.num_episodes)
     operator = operator_factory(sseed)
+    if execution_noise > 0 and not hasattr(operator, "sync_position_target"):
+        raise ValueError(f"execution_noise={execution_noise}: the operator has no sync_position_target()")
+    noise_rng = np.random.default_rng([sseed, NOISE_STREAM])
+    controller = env.unwrapped.controller if execution_noise > 0 else None
     stats = RecordStats()
     rng = np.random.default_rng(sseed)
     obs = _reset(env, operator, int(rng.integers(2**31)))
@@ -110,7 +130,13 @@ def record_play(
             if n >= want and (operator.new_behaviour or n >= hard_cap):
                 break  # a natural boundary: this action starts a new behaviour (and the next episode)
             writer.add_frame(state, env_state, action, obs.get(F.ENV_KEY_PIXELS))
-            obs, _, terminated, _, info = env.step(action)
+            if controller is None:
+                obs, _, terminated, _, info = env.step(action)
+            else:
+                executed = action.copy()
+                executed[:3] += noise_rng.normal(0.0, execution_noise, 3)
+                obs, _, terminated, _, info = env.step(executed)
+                operator.sync_position_target(controller.target_pos)
             action = None
             n += 1
             if np.linalg.norm(obs[F.ENV_KEY_ENV_STATE][:3] - anchor) > STUCK_DIST:

@@ -51,6 +51,7 @@ def attempt(task: str) -> Behaviour:
         solver = make_solver(task, rng=ctx.rng, **_overrides(task, ctx.rng))
         solver.reset(ctx.scene)
         solver.mover.take_over(ctx.mover)
+        ctx.followers.append(solver.mover)
         for _ in range(ATTEMPT_MAX_STEPS):
             action = solver.act(ctx.scene)
             if solver.done:

@@ -61,6 +61,8 @@ class OperatorContext:
     mover: Mover
     rng: np.random.Generator
     scene: SceneState | None = None
+    followers: list[Mover] = field(default_factory=list)
+    """Other movers that mirror the same controller while the behaviour runs (a task solver's own)."""
 
 
 Behaviour = Callable[[OperatorContext], Iterator[np.ndarray]]
@@ -105,7 +107,20 @@ class PlayOperator:
         """Start from a (new) scene: targets follow the actual pose, no behaviour in progress."""
         self.ctx.scene = SceneState.from_observation(agent_pos, environment_state)
         self.ctx.mover.sync(agent_pos, reset=True)
+        self.ctx.followers.clear()
         self._gen, self._retry, self.behaviour = None, None, "idle"
+
+    def sync_position_target(self, target: np.ndarray) -> None:
+        """Set every mirror of the controller's Cartesian position target to ``target`` (m, world frame).
+
+        For execution noise (DART): the recorder executes a perturbed action, reads the controller's true
+        target and hands it here, so the next action corrects the perturbation instead of ignoring it.
+        """
+        target = np.array(target, dtype=np.float64)
+        if target.shape != (3,) or not np.isfinite(target).all():
+            raise ValueError(f"target: expected 3 finite values (m), got {target!r}")
+        for mover in (self.ctx.mover, *self.ctx.followers):
+            mover.target = target.copy()
 
     @property
     def new_behaviour(self) -> bool:
@@ -142,6 +157,7 @@ class PlayOperator:
         self.behaviour = option.name
         self.started[option.name] += 1
         self._last = option
+        self.ctx.followers.clear()
         self._gen = option.make(self.ctx)
         self._behaviour_start = self.ctx.scene
         self._succeeded = False

@@ -49,14 +49,19 @@ class HumanPlayConfig:
         minutes: simulated minutes of human play (the paper: 32).
         episode_seconds: target episode length (s).
         seed: operator seed.
+        execution_noise: ``lerobot-play record --execution_noise`` (DART; m per step; 0 = off, the flag is
+            then left out of the command).
     """
 
     minutes: float = 1.5
     episode_seconds: float = 30.0
     seed: int = 0
+    execution_noise: float = 0.0
 
     def __post_init__(self) -> None:
         _check_positive("human", minutes=self.minutes, episode_seconds=self.episode_seconds)
+        if not self.execution_noise >= 0:
+            raise ValueError(f"human.execution_noise: expected >= 0 (m per step), got {self.execution_noise}")
 
 
 @dataclass

@@ -147,6 +147,8 @@ class _Builder:
         output = self.out / "data" / "human"
         cmd = [str(BIN / "lerobot-play"), "record", f"--output_dir={output}", f"--minutes={h.minutes}"]
         cmd += [f"--seed={h.seed}", f"--episode_seconds={h.episode_seconds}", f"--repo_id={HUMAN_REPO_ID}"]
+        if h.execution_noise > 0:
+            cmd.append(f"--execution_noise={h.execution_noise}")
         return self.add(Stage("record", "command", output, [], cmd, "record"))
 
     def play_bc(self, capacity: str) -> Stage:

@@ -47,6 +47,9 @@ class RecordConfig:
             viewer).
         repo_id: LeRobot repo id stored in the dataset (a label when ``output_dir`` is given).
         source: ``source`` column value (``human`` for human or scripted-human play).
+        execution_noise: scripted operator only: std (m per step) of Gaussian noise added to the executed
+            position action while the dataset keeps the operator's own (DART); 0 = off. The producer tag
+            records it (``play_operator/v2+execution_noise=0.004``).
     """
 
     output_dir: str = ""
@@ -59,6 +62,7 @@ class RecordConfig:
     operator: str = "scripted"
     repo_id: str = "local/human_play"
     source: str = "human"
+    execution_noise: float = 0.0
 
     def __post_init__(self) -> None:
         if not self.output_dir:
@@ -71,6 +75,17 @@ class RecordConfig:
             raise ValueError(f"operator={self.operator!r}: expected one of {OPERATORS}")
         if self.source not in F.SOURCES:
             raise ValueError(f"source={self.source!r}: expected one of {F.SOURCES}")
+        from lerobot_play.datasets.human_play import MAX_EXECUTION_NOISE
+
+        if not 0.0 <= self.execution_noise <= MAX_EXECUTION_NOISE:
+            raise ValueError(
+                f"execution_noise={self.execution_noise}: expected 0..{MAX_EXECUTION_NOISE} (m per step)"
+            )
+        if self.execution_noise > 0 and self.operator != "scripted":
+            raise ValueError(
+                f"execution_noise={self.execution_noise}: only the scripted operator takes it, not "
+                f"operator={self.operator!r}"
+            )
         if not 16 <= self.image_size <= 480:
             raise ValueError(f"image_size={self.image_size}: expected 16..480")
         from lerobot_play.envs.playroom.physics import CAMERAS
@@ -86,7 +101,7 @@ def run(cfg: RecordConfig) -> None:
     """Record according to ``cfg`` and print a summary."""
     from lerobot_play.datasets.writer import PlayDatasetWriter
 
-    producer = PRODUCERS.get(cfg.operator) or _scripted_producer()
+    producer = PRODUCERS.get(cfg.operator) or _scripted_producer(cfg.execution_noise)
     size = (cfg.image_size, cfg.image_size)
     gamepad = _open_gamepad() if cfg.operator == "gamepad" else None  # fails before anything is written
     try:
@@ -131,10 +146,10 @@ def _open_gamepad():
     return pad
 
 
-def _scripted_producer() -> str:
+def _scripted_producer(execution_noise: float) -> str:
     from lerobot_play.operators.play_operator import PRODUCER
 
-    return PRODUCER
+    return f"{PRODUCER}+execution_noise={execution_noise:g}" if execution_noise > 0 else PRODUCER
 
 
 def _record_scripted(cfg: RecordConfig, writer, size: tuple[int, int]) -> None:
@@ -152,6 +167,7 @@ def _record_scripted(cfg: RecordConfig, writer, size: tuple[int, int]) -> None:
             seed=cfg.seed,
             env=env,
             progress=bar.update,
+            execution_noise=cfg.execution_noise,
         )
     env.close()
     print(

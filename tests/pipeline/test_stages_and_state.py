@@ -6,7 +6,13 @@ from pathlib import Path
 
 import pytest
 
-from lerobot_play.pipeline.config import EvalStageConfig, LMPStageConfig, PipelineConfig, PlayBCStageConfig
+from lerobot_play.pipeline.config import (
+    EvalStageConfig,
+    HumanPlayConfig,
+    LMPStageConfig,
+    PipelineConfig,
+    PlayBCStageConfig,
+)
 from lerobot_play.pipeline.runner import plan_decisions
 from lerobot_play.pipeline.stages import build_stages
 from lerobot_play.pipeline.state import (
@@ -87,6 +93,16 @@ def test_changing_play_bc_reruns_cloned_branch_not_random_or_human(tmp_path):
     assert "eval_human_cloned_0.05h_30s_seed0" in changed
 
 
+def test_execution_noise_reaches_the_record_command_and_reruns_everything(tmp_path):
+    base = PipelineConfig()
+    before = _fingerprints(base, tmp_path)
+    record = build_stages(base, tmp_path)[0][0]
+    assert not any(arg.startswith("--execution_noise") for arg in record.command)  # off: old runs stay valid
+    cfg = replace(base, human=replace(base.human, execution_noise=0.004))
+    assert "--execution_noise=0.004" in build_stages(cfg, tmp_path)[0][0].command
+    assert _changed(before, _fingerprints(cfg, tmp_path)) == set(before)  # everything depends on the data
+
+
 def test_moved_results_folder_keeps_fingerprints(tmp_path):
     assert _fingerprints(PipelineConfig(), tmp_path / "a") == _fingerprints(PipelineConfig(), tmp_path / "b")
 
@@ -160,6 +176,7 @@ def test_config_files_parse_and_demo_is_the_default():
         (lambda: LMPStageConfig(overrides=["policy.x=1"]), "lmp.overrides"),
         (lambda: LMPStageConfig(config_path="configs/nope.json"), "nope.json"),
         (lambda: EvalStageConfig(n_episodes=0), "eval.n_episodes"),
+        (lambda: HumanPlayConfig(execution_noise=-0.1), "human.execution_noise"),
     ],
 )
 def test_bad_config_values_name_the_field(make, message):

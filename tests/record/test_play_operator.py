@@ -83,6 +83,38 @@ def test_attempt_mirrors_the_solver_exactly():
     np.testing.assert_allclose(op.ctx.mover.finger_target, env.controller.finger_target, atol=1e-5)
 
 
+def test_execution_noise_sync_keeps_every_mirror_on_the_controllers_target():
+    """Perturbed executed actions (DART): after ``sync_position_target`` the operator's mirror and the running
+    solver's track the controller's true target, so the next clean step mirrors it exactly again; without
+    the sync they lag the controller by the accumulated noise."""
+    gaps = {}
+    for sync in (True, False):
+        env = PlayroomEnv(task="open_sliding", max_episode_steps=10**6, terminate_on_success=False)
+        op = _operator_at(env, 3)
+        behaviour = attempt("open_sliding")(op.ctx)
+        rng = np.random.default_rng(0)
+        for _ in range(30):
+            executed = next(behaviour).copy()
+            executed[:3] += rng.normal(0.0, 0.004, 3)
+            obs, *_ = env.step(executed)
+            op.ctx.scene = SceneState.from_observation(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+            op.ctx.mover.sync(obs[F.ENV_KEY_STATE])
+            if sync:
+                op.sync_position_target(env.controller.target_pos)
+        assert len(op.ctx.followers) == 1  # the attempt's solver mirrors the same controller
+        _run(env, op, (next(behaviour) for _ in range(1)), env.start_state)  # one clean step
+        gaps[sync] = max(
+            np.abs(m.target - env.controller.target_pos).max() for m in (op.ctx.mover, *op.ctx.followers)
+        )
+    assert gaps[True] < 1e-5 and gaps[False] > 1e-3
+
+
+def test_sync_position_target_rejects_a_bad_target():
+    op = PlayOperator(seed=0)
+    with pytest.raises(ValueError, match="target: expected 3 finite values"):
+        op.sync_position_target(np.array([0.3, np.nan, 0.1]))
+
+
 def test_stand_up_puts_a_held_block_upright_on_the_desk():
     env = PlayroomEnv(task="grasp_flat", max_episode_steps=10**6, terminate_on_success=False)
     upright = 0

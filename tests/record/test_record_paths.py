@@ -50,6 +50,29 @@ def test_lerobot_play_record_writes_resumes_and_refuses(tmp_path, capsys):
     assert "episodes" in capsys.readouterr().out
 
 
+def test_execution_noise_records_the_operators_actions_and_is_seeded(tmp_path):
+    args = ["--minutes=0.1", "--episode_seconds=2", "--seed=3"]
+    for name, extra in (
+        ("clean", []),
+        ("noisy", ["--execution_noise=0.004"]),
+        ("again", ["--execution_noise=0.004"]),
+    ):
+        record.main([f"--output_dir={tmp_path / name}", *args, *extra])
+    clean, noisy, again = (
+        load_play_arrays(tmp_path / n, "local/human_play") for n in ("clean", "noisy", "again")
+    )
+    assert _load(tmp_path / "noisy")[0]["producer"] == f"{PRODUCER}+execution_noise=0.004"
+    np.testing.assert_array_equal(noisy["states"], again["states"])  # the noise is seeded
+    np.testing.assert_array_equal(noisy["states"][0], clean["states"][0])
+    n = min(len(noisy["states"]), len(clean["states"]))
+    assert (
+        np.abs(noisy["states"][60:n, :3] - clean["states"][60:n, :3]).max() > 1e-3
+    )  # the arm moved differently
+    # the stored actions are the operator's smooth ones, not the executed i.i.d. noisy ones (~4.5 mm jerk)
+    jerk = np.abs(np.diff(noisy["actions"][:, :3], axis=0)).mean()
+    assert jerk < 0.5 * 0.004
+
+
 def test_record_config_rejects_bad_flags():
     with pytest.raises(SystemExit, match="minutes=-1"):
         record.main(["--output_dir=x", "--minutes=-1"])
@@ -57,6 +80,10 @@ def test_record_config_rejects_bad_flags():
         record.main(["--output_dir=x", "--cameras=[nope]"])
     with pytest.raises(SystemExit, match="operator='vr'"):
         record.main(["--output_dir=x", "--operator=vr"])
+    with pytest.raises(SystemExit, match="execution_noise=-0.1"):
+        record.main(["--output_dir=x", "--execution_noise=-0.1"])
+    with pytest.raises(SystemExit, match="only the scripted operator"):
+        record.main(["--output_dir=x", "--operator=keyboard", "--execution_noise=0.004"])
 
 
 def test_stock_lerobot_record_with_sim_robot_and_play_operator(tmp_path):
