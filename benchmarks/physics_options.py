@@ -8,7 +8,12 @@ actuator targets before every 30 Hz control step. Then, on exactly those states:
    alone, ``mj_fwdVelocity``, ``mj_fwdActuation``, ``mj_fwdAcceleration``, ``mj_fwdConstraint``,
    ``mj_implicit``), and the mean number of contacts and solver iterations;
 3. each option variant (one ``mjOption`` field changed on a fresh copy of the model), timed the same way,
-   with the largest joint-position difference from the baseline after one control step (0 = same physics).
+   with the largest joint-position difference from the baseline after one control step (0 = same physics);
+4. MuJoCo's sleeping islands (``mjENBL_SLEEP``, default ``sleep_tolerance``): bodies at rest stop being
+   simulated until something touches them. Sleep is a state that builds up over time, so this one is
+   timed on a continuous run of operator play with sleep off and on (same seed; the runs diverge once a
+   body falls asleep), with the mean number of awake kinematic trees and the largest environment-state
+   difference after 100 and 1,000 steps.
 
 Prints us per control step for each, and ``speedup=<baseline / variant>``. The last line is
 ``best_exact_speedup=<largest speed-up among variants whose qpos differs by < 1e-9>``.
@@ -114,6 +119,37 @@ def time_stages(model, data, states: np.ndarray, ctrls: np.ndarray, n_substeps: 
     return {name: t / count * 1e6 for name, t in totals.items()}
 
 
+def play_run(frames: int, seed: int, sleep: bool) -> tuple[float, float, float, np.ndarray]:
+    """A continuous run of operator play: us per control step in ``mj_step`` and in all (operator + env),
+    the mean number of awake trees, and the (frames, 11) environment states."""
+    env = make_play_env()
+    physics = env.unwrapped.physics
+    if sleep:
+        physics.model.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    step, spent = physics.step, [0.0]
+
+    def timed_step() -> None:
+        t0 = time.perf_counter()
+        step()
+        spent[0] += time.perf_counter() - t0
+
+    physics.step = timed_step
+    op = PlayOperator(seed=stream_seed(seed, 0))
+    obs, _ = env.reset(seed=int(np.random.default_rng(stream_seed(seed, 0)).integers(2**31)))
+    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    env_states, awake = np.empty((frames, F.ENV_DIM)), 0
+    t0 = time.perf_counter()
+    for i in range(frames):
+        obs, _, terminated, _, _ = env.step(op.act(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]))
+        env_states[i] = obs[F.ENV_KEY_ENV_STATE]
+        awake += physics.data.ntree_awake
+        if terminated:
+            raise RuntimeError(f"play ended at frame {i} during the benchmark (sleep={sleep})")
+    total = time.perf_counter() - t0
+    env.close()
+    return spent[0] / frames * 1e6, total / frames * 1e6, awake / frames, env_states
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=1800)
@@ -142,6 +178,19 @@ def main() -> None:
         if diff < 1e-9:
             best_exact = max(best_exact, speedup)
         print(f"{name:18s} {us:7.1f} us  speedup={speedup:.2f}  max|dqpos|={diff:.1e}")
+    (off_us, off_all, off_awake, off_env), (on_us, on_all, on_awake, on_env) = (
+        play_run(args.frames, args.seed, sleep) for sleep in (False, True)
+    )
+    gaps = [float(np.abs(on_env[i] - off_env[i]).max()) for i in (99, min(999, args.frames - 1))]
+    print(
+        f"continuous play, sleep off: {off_us:.1f} us in mj_step, {off_all:.1f} us per control step in all, "
+        f"{off_awake:.2f} trees awake of {mujoco.MjModel.from_xml_path(str(SCENE_XML)).ntree}"
+    )
+    print(
+        f"continuous play, sleep on:  {on_us:.1f} us in mj_step, {on_all:.1f} us per control step in all, "
+        f"{on_awake:.2f} trees awake; max|d env state| after 100 / 1,000 steps {gaps[0]:.1e} / {gaps[1]:.1e}"
+    )
+    print(f"sleep_physics_speedup={off_us / on_us:.2f}  sleep_step_speedup={off_all / on_all:.2f}")
     print(f"best_exact_speedup={best_exact:.2f}")
 
 
