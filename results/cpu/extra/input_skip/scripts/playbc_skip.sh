@@ -3,7 +3,7 @@
 set -euo pipefail
 cd /work/cpurun
 OUT=/work/cpurun/outputs/sd
-DATA=/work/cpurun/outputs/pipeline/cpu/data/human
+DATA=${DATA:-/work/cpurun/outputs/pipeline/cpu/data/human}
 STEPS=${STEPS:-2500} TAG=${TAG:-play_bc_skip}
 export OMP_NUM_THREADS=1 HF_HUB_OFFLINE=1
 model=$OUT/models/$TAG
