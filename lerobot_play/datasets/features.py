@@ -117,6 +117,9 @@ ACTION_DIM = len(ACTION_DIMS)  # 8
 STATE_LOW, STATE_HIGH = _box(STATE_DIMS)
 ENV_LOW, ENV_HIGH = _box(ENV_DIMS)
 ACTION_LOW, ACTION_HIGH = _box(ACTION_DIMS)
+MAX_EXECUTION_NOISE = round(float(ACTION_HIGH[0]), 9)
+"""Largest std of the recorder's execution noise (``lerobot-play record --execution_noise``): the position
+action bound (m per step)."""
 
 # Dataset / policy keys (LeRobot conventions) and the raw env observation keys they come from.
 OBS_STATE = "observation.state"

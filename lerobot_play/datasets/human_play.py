@@ -36,8 +36,6 @@ STUCK_S = 45.0
 """Reset the scene when the block has not moved for this long (s)."""
 STUCK_DIST = 0.01
 """Block displacement that counts as moving (m)."""
-MAX_EXECUTION_NOISE = float(F.ACTION_HIGH[0])
-"""Largest accepted ``execution_noise`` std: the position action bound (m per step)."""
 NOISE_STREAM = 1
 """Second word of the execution-noise RNG's seed (the first is the stream seed)."""
 
@@ -100,8 +98,10 @@ def record_play(
     """
     if total_frames < 1 or episode_frames < 1:
         raise ValueError(f"total_frames={total_frames} and episode_frames={episode_frames} must be >= 1")
-    if not 0.0 <= execution_noise <= MAX_EXECUTION_NOISE:
-        raise ValueError(f"execution_noise={execution_noise}: expected 0..{MAX_EXECUTION_NOISE} (m per step)")
+    if not 0.0 <= execution_noise <= F.MAX_EXECUTION_NOISE:
+        raise ValueError(
+            f"execution_noise={execution_noise}: expected 0..{F.MAX_EXECUTION_NOISE} (m per step)"
+        )
     if operator_factory is None:
         from lerobot_play.operators.play_operator import PlayOperator
 

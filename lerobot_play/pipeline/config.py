@@ -10,6 +10,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from lerobot_play.datasets.features import MAX_EXECUTION_NOISE
+
 CAPACITY_PATTERN = re.compile(r"^([1-9][0-9]*)x([1-9][0-9]*)$")
 """A Play-BC capacity variant ``LAYERSxWIDTH``, e.g. ``2x512``."""
 DEMO_DESCRIPTION = (
@@ -60,8 +62,10 @@ class HumanPlayConfig:
 
     def __post_init__(self) -> None:
         _check_positive("human", minutes=self.minutes, episode_seconds=self.episode_seconds)
-        if not self.execution_noise >= 0:
-            raise ValueError(f"human.execution_noise: expected >= 0 (m per step), got {self.execution_noise}")
+        if not 0.0 <= self.execution_noise <= MAX_EXECUTION_NOISE:
+            raise ValueError(
+                f"human.execution_noise: expected 0..{MAX_EXECUTION_NOISE} (m per step), got {self.execution_noise}"
+            )
 
 
 @dataclass

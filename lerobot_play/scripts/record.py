@@ -75,11 +75,9 @@ class RecordConfig:
             raise ValueError(f"operator={self.operator!r}: expected one of {OPERATORS}")
         if self.source not in F.SOURCES:
             raise ValueError(f"source={self.source!r}: expected one of {F.SOURCES}")
-        from lerobot_play.datasets.human_play import MAX_EXECUTION_NOISE
-
-        if not 0.0 <= self.execution_noise <= MAX_EXECUTION_NOISE:
+        if not 0.0 <= self.execution_noise <= F.MAX_EXECUTION_NOISE:
             raise ValueError(
-                f"execution_noise={self.execution_noise}: expected 0..{MAX_EXECUTION_NOISE} (m per step)"
+                f"execution_noise={self.execution_noise}: expected 0..{F.MAX_EXECUTION_NOISE} (m per step)"
             )
         if self.execution_noise > 0 and self.operator != "scripted":
             raise ValueError(

@@ -177,6 +177,7 @@ def test_config_files_parse_and_demo_is_the_default():
         (lambda: LMPStageConfig(config_path="configs/nope.json"), "nope.json"),
         (lambda: EvalStageConfig(n_episodes=0), "eval.n_episodes"),
         (lambda: HumanPlayConfig(execution_noise=-0.1), "human.execution_noise"),
+        (lambda: HumanPlayConfig(execution_noise=0.5), "human.execution_noise: expected 0..0.02"),
     ],
 )
 def test_bad_config_values_name_the_field(make, message):
