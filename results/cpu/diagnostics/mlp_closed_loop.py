@@ -8,7 +8,10 @@ cannot separate: how much does the *goal choice* matter, and is the *policy clas
 - ``--goal=last``: the goal is the episode's last state (only meaningful for task demonstrations, such as
   ``solver_demos.py``'s, which end at the task's success);
 - ``--goal=hindsight``: the state ``k ~ U[1, horizon]`` steps later in the same episode (capped at its end),
-  the relabelling GCBC and LMP train with (``horizon=63``: their 32-64-step windows).
+  drawn once per frame: the horizon GCBC and LMP train with (``horizon=63``: their 32-64-step windows);
+- ``--goal=window``: GCBC's relabelling itself. Each batch is ``--batch_windows`` windows of 32-64
+  consecutive frames (cut at episode ends), and every frame of a window has the window's last frame as its
+  goal: one goal per ~48 frames, as in GCBC's batches, instead of one per frame.
 
 ``--head=mse`` regresses the z-scored action; ``--head=logistic`` uses the policies' own head (a mixture of
 10 discretized logistics over 256 bins per dimension, trained by exact NLL) and acts with its mean. The
@@ -38,11 +41,18 @@ from lerobot_play.envs.playroom.tasks import TASK_NAMES
 from lerobot_play.policies.common.discretized_logistic import DiscretizedLogisticHead
 
 HIDDEN, BATCH, LR = 256, 256, 1e-3
+FULL = F.FULL_STATE_DIM
 ACT_LOW, ACT_HIGH = F.ACTION_LOW.astype(np.float64), F.ACTION_HIGH.astype(np.float64)
 
 
-def training_arrays(root: Path, goal: str, horizon: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """Inputs (N, 57) = (s_t, s_t - s_{t-1}, s_g) and actions (N, 8) of every frame of the dataset."""
+def training_arrays(
+    root: Path, goal: str, horizon: int, seed: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Inputs (N, 57) = (s_t, s_t - s_{t-1}, s_g), actions (N, 8) and each frame's episode's last row (N,).
+
+    For ``goal="window"`` the goal columns hold a per-frame hindsight draw: they only set the input scaling;
+    :class:`WindowSampler` puts the window goals in at training time.
+    """
     arrays = load_play_arrays(root)
     states, actions, episode = arrays["states"], arrays["actions"], arrays["episode_index"]
     first = np.r_[True, episode[1:] != episode[:-1]]
@@ -58,7 +68,25 @@ def training_arrays(root: Path, goal: str, horizon: int, seed: int) -> tuple[np.
         goal_rows = np.minimum(np.arange(len(states)) + ahead, last)
     delta = np.zeros_like(states)
     delta[~first] = (states[1:] - states[:-1])[~first[1:]]
-    return np.concatenate([states, delta, states[goal_rows]], axis=1), actions
+    return np.concatenate([states, delta, states[goal_rows]], axis=1), actions, last
+
+
+class WindowSampler:
+    """Batches of whole windows, GCBC's way: ``windows`` starts drawn uniformly over all frames, lengths
+    ``U[32, 64]`` cut at the episode's last frame; every frame's goal is its window's last frame."""
+
+    def __init__(self, last: np.ndarray, windows: int, seed: int) -> None:
+        self.last, self.windows = torch.as_tensor(last), windows
+        self.generator = torch.Generator().manual_seed(seed)
+
+    def sample(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """(frame rows, goal rows) of one batch."""
+        starts = torch.randint(0, len(self.last), (self.windows,), generator=self.generator)
+        lengths = torch.randint(32, 65, (self.windows,), generator=self.generator)
+        ends = torch.minimum(starts + lengths - 1, self.last[starts])
+        rows = [torch.arange(int(a), int(b) + 1) for a, b in zip(starts, ends, strict=True)]
+        goals = [torch.full((len(r),), int(b)) for r, b in zip(rows, ends, strict=True)]
+        return torch.cat(rows), torch.cat(goals)
 
 
 class MLPPolicy:
@@ -100,14 +128,31 @@ class MLPPolicy:
         return np.clip(a, ACT_LOW, ACT_HIGH).astype(np.float32)
 
 
-def train(policy: MLPPolicy, inputs: np.ndarray, actions: np.ndarray, steps: int, seed: int) -> None:
+def train(
+    policy: MLPPolicy,
+    inputs: np.ndarray,
+    actions: np.ndarray,
+    steps: int,
+    seed: int,
+    windows: WindowSampler | None = None,
+) -> None:
+    """Adam on random batches: ``BATCH`` i.i.d. frames, or ``windows``' batches with their window goals."""
     torch.manual_seed(seed)
     x, y = policy.scale(inputs), policy.targets(actions)
+    goal_cols = slice(2 * FULL, 3 * FULL)
+    scaled_states = torch.tensor(
+        (inputs[:, :FULL] - policy.x_mean[goal_cols]) / policy.x_std[goal_cols], dtype=torch.float32
+    )  # every state, scaled as a goal
     opt = torch.optim.Adam(policy.net.parameters(), LR)
     t0 = time.perf_counter()
     for step in range(1, steps + 1):
-        idx = torch.randint(0, len(x), (BATCH,))
-        loss = policy.loss(x[idx], y[idx])
+        if windows is None:
+            idx = torch.randint(0, len(x), (BATCH,))
+            batch = x[idx]
+        else:
+            idx, goal_idx = windows.sample()
+            batch = torch.cat([x[idx, : 2 * FULL], scaled_states[goal_idx]], dim=1)
+        loss = policy.loss(batch, y[idx])
         opt.zero_grad()
         loss.backward()
         opt.step()
@@ -134,7 +179,8 @@ def make_actor(policy: MLPPolicy):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dataset", type=Path)
-    parser.add_argument("--goal", choices=["last", "hindsight"], default="hindsight")
+    parser.add_argument("--goal", choices=["last", "hindsight", "window"], default="hindsight")
+    parser.add_argument("--batch_windows", type=int, default=5)
     parser.add_argument("--horizon", type=int, default=63)
     parser.add_argument("--head", choices=["mse", "logistic"], default="mse")
     parser.add_argument("--steps", type=int, default=20000)
@@ -144,10 +190,13 @@ def main() -> None:
     if args.horizon < 1:
         parser.error(f"--horizon: expected an integer >= 1, got {args.horizon}")
     torch.set_num_threads(1)
-    inputs, actions = training_arrays(args.dataset, args.goal, args.horizon, args.seed)
+    if args.batch_windows < 1:
+        parser.error(f"--batch_windows: expected an integer >= 1, got {args.batch_windows}")
+    inputs, actions, last = training_arrays(args.dataset, args.goal, args.horizon, args.seed)
     print(f"{args.dataset}: {len(inputs)} frames, goal={args.goal} horizon={args.horizon} head={args.head}")
     policy = MLPPolicy(inputs, actions, args.head)
-    train(policy, inputs, actions, args.steps, args.seed)
+    windows = WindowSampler(last, args.batch_windows, args.seed) if args.goal == "window" else None
+    train(policy, inputs, actions, args.steps, args.seed, windows)
     make_step = make_actor(policy)
     suite, cells, total = load_suite(), [], 0
     for task in TASK_NAMES:

@@ -23,7 +23,7 @@ from lerobot_play.envs.playroom.tasks import TASK_NAMES  # noqa: E402
 root = sys.argv[1]
 k = int(sys.argv[2]) if len(sys.argv) > 2 else 5
 torch.set_num_threads(1)
-inputs, actions = training_arrays(root, "last", 63, 0)
+inputs, actions, _ = training_arrays(root, "last", 63, 0)
 policy = MLPPolicy(inputs, actions, "mse")
 train(policy, inputs, actions, 20000, 0)
 frames = pd.concat([pd.read_parquet(p) for p in sorted(glob.glob(root + "/data/*/*.parquet"))])
