@@ -80,6 +80,47 @@ def test_goal_lookahead_reaches_past_the_window_but_not_past_the_episode(
     )
 
 
+def test_step_goal_horizon_gives_every_step_its_own_goal_inside_the_episode(tiny_policy, goal_dataset_meta):
+    """step_goal_horizon=H (GCBC): slot t's goal is 1..H frames after slot t's frame, capped at the episode's
+    last frame; the windows stay those of the paper's relabelling, and a training step runs."""
+    horizon = 12
+    policy = tiny_policy("gcbc", step_goal_horizon=horizon)
+    ends = torch.tensor(list(goal_dataset_meta.episodes["dataset_to_index"]))
+    starts = torch.arange(0, 150)
+    batch = {"index": starts, **policy._source.table.frames(starts)}
+    torch.manual_seed(0)
+    windows = policy._source.windows(batch)
+    assert windows.goal.shape == (*windows.states.shape[:2], 19)
+    denorm = _frame_and_episode_columns(goal_dataset_meta)
+    goal_frames = torch.tensor([[denorm(v) for v in row] for row in windows.goal[..., 0].tolist()])  # (B, T)
+    slot_frames = torch.tensor([[denorm(v) for v in row] for row in windows.states[..., 0].tolist()])
+    real = ~windows.is_pad
+    ahead = (goal_frames - slot_frames)[real]
+    episode_end = torch.stack([ends[ends > int(s)][0] for s in starts]).unsqueeze(1).expand_as(goal_frames)
+    assert (goal_frames < episode_end)[real].all()  # never a frame of the next episode
+    capped = (goal_frames == episode_end - 1)[real]
+    assert (ahead[~capped] >= 1).all() and (ahead <= horizon).all()
+    assert len(torch.unique(ahead)) > horizon // 2  # spread over 1..H per step, not one goal per window
+    plain_policy = tiny_policy("gcbc")
+    torch.manual_seed(0)
+    plain = plain_policy._source.windows(batch)
+    assert torch.equal(plain.lengths, windows.lengths)  # the same windows as the paper's relabelling
+    loss, _ = policy.forward(batch)
+    assert torch.isfinite(loss)
+
+
+def test_step_goal_horizon_is_checked():
+    from lerobot_play.policies.gcbc.configuration_gcbc import GCBCConfig
+    from lerobot_play.policies.lmp.configuration_lmp import LMPConfig
+
+    with pytest.raises(ValueError, match=r"GCBCConfig.step_goal_horizon must be >= 0, got -1"):
+        GCBCConfig(step_goal_horizon=-1)
+    with pytest.raises(ValueError, match="at most one of them"):
+        GCBCConfig(step_goal_horizon=10, goal_lookahead=10)
+    with pytest.raises(ValueError, match="LMPConfig.step_goal_horizon=10: expected 0"):
+        LMPConfig(step_goal_horizon=10)
+
+
 def test_goal_lookahead_must_not_be_negative():
     from lerobot_play.policies.gcbc.configuration_gcbc import GCBCConfig
 

@@ -41,7 +41,8 @@ class TrainingWindows:
     Attributes:
         states: (B, T, 19) states; padded slots repeat the last real step.
         actions: (B, T, A) actions.
-        goal: (B, G) the state (goal-space dims) at each window's last real step.
+        goal: (B, G) the state (goal-space dims) at each window's last real step, or (B, T, G) one goal
+            per step (``step_goal_horizon``).
         is_pad: (B, T) bool, True on padded slots (never in the loss).
         previous: (B, 19) the state before each window's first step in its episode (its first state
             where the window starts the episode, or where no earlier frame is known).
@@ -134,11 +135,17 @@ class GoalWindowSource:
             raise KeyError(f"{self.config.type} training batch needs the absolute frame index {INDEX_KEY!r}")
         cfg = self.config
         win = self.table.windows(
-            batch[INDEX_KEY], cfg.window_min_length, cfg.window_max_length, generator, cfg.goal_lookahead
+            batch[INDEX_KEY],
+            cfg.window_min_length,
+            cfg.window_max_length,
+            generator,
+            cfg.goal_lookahead,
+            cfg.step_goal_horizon,
         )
         check_table_matches(cfg.type, batch, {key: value[:, 0] for key, value in win.values.items()})
         states = state_input(cfg, win.values, window=True)  # (B, T, 19)
-        goal = hindsight_goal(win.ahead, cfg.goal_space).clamp(-cfg.input_clip, cfg.input_clip)  # (B, G)
+        goals = win.ahead if win.step_ahead is None else win.step_ahead
+        goal = hindsight_goal(goals, cfg.goal_space).clamp(-cfg.input_clip, cfg.input_clip)  # (B, [T,] G)
         previous = state_input(cfg, win.previous, window=False)  # (B, 19)
         return TrainingWindows(
             states=states, actions=win.values[ACTION], goal=goal, is_pad=win.is_pad, previous=previous
@@ -200,8 +207,8 @@ class GoalConditionedDecoder(nn.Module):
             raise ValueError(
                 f"decoder built with latent_dim={self.latent_dim} got z={'None' if z is None else 'a plan'}"
             )
-        if states.dim() == 3:
-            extra = [e.unsqueeze(1).expand(-1, states.shape[1], -1) for e in extra]  # (B, T, *)
+        if states.dim() == 3:  # a per-step goal (B, T, G) is already on the time axis
+            extra = [e if e.dim() == 3 else e.unsqueeze(1).expand(-1, states.shape[1], -1) for e in extra]
         return torch.cat([states, *extra], dim=-1)  # (B, [T,] S + G + Z)
 
     def forward(

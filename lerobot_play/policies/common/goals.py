@@ -93,5 +93,5 @@ def last_real_step(window: Tensor, is_pad: Tensor) -> Tensor:
 
 
 def hindsight_goal(last_values: Mapping[str, Tensor], goal_space: str) -> Tensor:
-    """Hindsight goal (B, G) from a window's last-real-step values ``{key: (B, D)}``."""
+    """Hindsight goal (..., G) from a window's goal-frame values ``{key: (..., D)}`` ((B, D) or (B, T, D))."""
     return select_goal_dims(full_state(last_values), goal_space)

@@ -69,6 +69,9 @@ class WindowBatch:
             first step's own value where the window starts its episode.
         ahead: key -> (B, D) value ``k`` frames after each window's last real step, ``k`` uniform in
             ``[0, lookahead]`` and capped at the episode's last frame (``last`` itself for lookahead 0).
+        step_ahead: key -> (B, T, D) for every slot, the value ``k_t`` frames after that slot's frame,
+            ``k_t`` uniform in ``[1, step_horizon]`` and capped at the episode's last frame; None unless
+            ``step_horizon > 0``.
     """
 
     values: dict[str, Tensor]
@@ -77,6 +80,7 @@ class WindowBatch:
     last: dict[str, Tensor]
     previous: dict[str, Tensor]
     ahead: dict[str, Tensor]
+    step_ahead: dict[str, Tensor] | None = None
 
 
 class FrameTable:
@@ -166,17 +170,22 @@ class FrameTable:
         max_length: int,
         generator: torch.Generator | None = None,
         lookahead: int = 0,
+        step_horizon: int = 0,
     ) -> WindowBatch:
         """Windows starting at absolute frames ``index`` (B,), of random length in [min_length, max_length].
 
         A window is cut short where its episode ends; the batch is padded to its longest window. With
         ``lookahead > 0``, ``WindowBatch.ahead`` holds the frame a random ``0..lookahead`` steps after each
-        window's last real step (the lengths are drawn first, so lookahead 0 draws the same windows).
+        window's last real step (the lengths are drawn first, so lookahead 0 draws the same windows). With
+        ``step_horizon > 0``, ``WindowBatch.step_ahead`` holds, for every slot, the frame a random
+        ``1..step_horizon`` steps after it (drawn last: the windows and ``ahead`` stay the same).
         """
         if not 1 <= min_length <= max_length:
             raise ValueError(f"need 1 <= min_length <= max_length, got {min_length} and {max_length}")
         if lookahead < 0:
             raise ValueError(f"lookahead must be >= 0, got {lookahead}")
+        if step_horizon < 0:
+            raise ValueError(f"step_horizon must be >= 0, got {step_horizon}")
         rows = self._rows(index)  # (B,)
         device = rows.device
         wanted = torch.randint(min_length, max_length + 1, rows.shape, generator=generator, device="cpu")
@@ -191,13 +200,24 @@ class FrameTable:
         prev_rows = self.previous_rows(rows)  # (B,)
         previous = {key: col[prev_rows] for key, col in self.columns.items()}  # (B, D)
         ahead = last
+        episode_last = self.episode_end[rows] - self.first_index - 1  # (B,) the episode's last row
         if lookahead > 0:
             extra = torch.randint(0, lookahead + 1, rows.shape, generator=generator, device="cpu").to(device)
-            episode_last = self.episode_end[rows] - self.first_index - 1  # (B,) the episode's last row
             ahead_rows = torch.minimum(last_rows + extra, episode_last)  # (B,)
             ahead = {key: col[ahead_rows] for key, col in self.columns.items()}  # (B, D)
+        step_ahead = None
+        if step_horizon > 0:
+            k = torch.randint(1, step_horizon + 1, gather.shape, generator=generator, device="cpu").to(device)
+            step_rows = torch.minimum(gather + k, episode_last.unsqueeze(1))  # (B, T)
+            step_ahead = {key: col[step_rows] for key, col in self.columns.items()}  # (B, T, D)
         return WindowBatch(
-            values=values, is_pad=is_pad, lengths=lengths, last=last, previous=previous, ahead=ahead
+            values=values,
+            is_pad=is_pad,
+            lengths=lengths,
+            last=last,
+            previous=previous,
+            ahead=ahead,
+            step_ahead=step_ahead,
         )
 
     def previous_rows(self, rows: Tensor) -> Tensor:
