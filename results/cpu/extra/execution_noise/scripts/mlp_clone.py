@@ -8,8 +8,9 @@ counted with the same hindsight labelling as ``lerobot-play play-stats``.
 
 import sys
 import time
+from pathlib import Path
 
-sys.path.insert(0, "/work/main/results/cpu/diagnostics")
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "diagnostics"))  # results/cpu/diagnostics
 
 import numpy as np  # noqa: E402
 import torch  # noqa: E402

@@ -4,13 +4,14 @@ Same training as ``mlp_closed_loop.py DEMOS --goal=last`` (seed 0, 20,000 steps)
 first K demonstrations: ``PlayroomEnv(task).reset(seed=episode_seed)`` restores the demonstration's start,
 the goal is its last state, 240 steps, success at the task's predicate.
 
-    python train_starts.py DEMOS_DIR [K]   (run from results/cpu/diagnostics' parent, see sys.path below)
+    python train_starts.py DEMOS_DIR [K]
 """
 
 import glob
 import sys
+from pathlib import Path
 
-sys.path.insert(0, "/work/main/results/cpu/diagnostics")
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "diagnostics"))  # results/cpu/diagnostics
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
