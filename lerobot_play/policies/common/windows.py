@@ -151,8 +151,7 @@ class FrameTable:
 
     def frames(self, index: Tensor) -> dict[str, Tensor]:
         """key -> (B, D) values of the frames with absolute indices ``index`` (B,)."""
-        rows = self._rows(index)
-        return {key: col[rows] for key, col in self.columns.items()}
+        return self._take(self._rows(index))
 
     def _rows(self, index: Tensor) -> Tensor:
         rows = index.to(self.episode_end.device, torch.long) - self.first_index
@@ -195,21 +194,21 @@ class FrameTable:
         is_pad = steps.unsqueeze(0) >= lengths.unsqueeze(1)  # (B, T)
         gather = rows.unsqueeze(1) + torch.minimum(steps.unsqueeze(0), (lengths - 1).unsqueeze(1))  # (B, T)
         last_rows = rows + lengths - 1  # (B,)
-        values = {key: col[gather] for key, col in self.columns.items()}  # (B, T, D)
-        last = {key: col[last_rows] for key, col in self.columns.items()}  # (B, D)
+        values = self._take(gather)  # (B, T, D)
+        last = self._take(last_rows)  # (B, D)
         prev_rows = self.previous_rows(rows)  # (B,)
-        previous = {key: col[prev_rows] for key, col in self.columns.items()}  # (B, D)
+        previous = self._take(prev_rows)  # (B, D)
         ahead = last
         episode_last = self.episode_end[rows] - self.first_index - 1  # (B,) the episode's last row
         if lookahead > 0:
             extra = torch.randint(0, lookahead + 1, rows.shape, generator=generator, device="cpu").to(device)
             ahead_rows = torch.minimum(last_rows + extra, episode_last)  # (B,)
-            ahead = {key: col[ahead_rows] for key, col in self.columns.items()}  # (B, D)
+            ahead = self._take(ahead_rows)  # (B, D)
         step_ahead = None
         if step_horizon > 0:
             k = torch.randint(1, step_horizon + 1, gather.shape, generator=generator, device="cpu").to(device)
             step_rows = torch.minimum(gather + k, episode_last.unsqueeze(1))  # (B, T)
-            step_ahead = {key: col[step_rows] for key, col in self.columns.items()}  # (B, T, D)
+            step_ahead = self._take(step_rows)  # (B, T, D)
         return WindowBatch(
             values=values,
             is_pad=is_pad,
@@ -219,6 +218,10 @@ class FrameTable:
             ahead=ahead,
             step_ahead=step_ahead,
         )
+
+    def _take(self, rows: Tensor) -> dict[str, Tensor]:
+        """Every column at table rows ``rows`` (any shape): key -> (*rows.shape, D)."""
+        return {key: col[rows] for key, col in self.columns.items()}
 
     def previous_rows(self, rows: Tensor) -> Tensor:
         """Row of the frame before each of ``rows`` (B,) in its episode; the row itself at an episode start."""
