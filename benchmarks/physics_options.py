@@ -57,14 +57,23 @@ STAGES = {
 }
 
 
-def record_states(frames: int, seed: int) -> tuple[np.ndarray, np.ndarray, float, float]:
-    """(frames, state) and (frames, nu) before each control step of operator play; mean ncon, solver iters."""
+def start_play(seed: int, sleep: bool = False):
+    """A free-play env (with MuJoCo's sleeping islands if ``sleep``), the operator of stream ``seed`` and the
+    first observation, reset as ``record_play`` resets its first episode."""
     env = make_play_env()
-    physics = env.unwrapped.physics
-    model, data = physics.model, physics.data
+    if sleep:
+        env.unwrapped.physics.model.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     op = PlayOperator(seed=stream_seed(seed, 0))
     obs, _ = env.reset(seed=int(np.random.default_rng(stream_seed(seed, 0)).integers(2**31)))
     op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    return env, op, obs
+
+
+def record_states(frames: int, seed: int) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """(frames, state) and (frames, nu) before each control step of operator play; mean ncon, solver iters."""
+    env, op, obs = start_play(seed)
+    physics = env.unwrapped.physics
+    model, data = physics.model, physics.data
     states = np.empty((frames, mujoco.mj_stateSize(model, SPEC)))
     ctrls = np.empty((frames, model.nu))
     ncon, niter = [], []
@@ -122,10 +131,8 @@ def time_stages(model, data, states: np.ndarray, ctrls: np.ndarray, n_substeps: 
 def play_run(frames: int, seed: int, sleep: bool) -> tuple[float, float, float, np.ndarray]:
     """A continuous run of operator play: us per control step in ``mj_step`` and in all (operator + env),
     the mean number of awake trees, and the (frames, 11) environment states."""
-    env = make_play_env()
+    env, op, obs = start_play(seed, sleep)
     physics = env.unwrapped.physics
-    if sleep:
-        physics.model.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     step, spent = physics.step, [0.0]
 
     def timed_step() -> None:
@@ -134,9 +141,6 @@ def play_run(frames: int, seed: int, sleep: bool) -> tuple[float, float, float, 
         spent[0] += time.perf_counter() - t0
 
     physics.step = timed_step
-    op = PlayOperator(seed=stream_seed(seed, 0))
-    obs, _ = env.reset(seed=int(np.random.default_rng(stream_seed(seed, 0)).integers(2**31)))
-    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
     env_states, awake = np.empty((frames, F.ENV_DIM)), 0
     t0 = time.perf_counter()
     for i in range(frames):
@@ -184,7 +188,7 @@ def main() -> None:
     gaps = [float(np.abs(on_env[i] - off_env[i]).max()) for i in (99, min(999, args.frames - 1))]
     print(
         f"continuous play, sleep off: {off_us:.1f} us in mj_step, {off_all:.1f} us per control step in all, "
-        f"{off_awake:.2f} trees awake of {mujoco.MjModel.from_xml_path(str(SCENE_XML)).ntree}"
+        f"{off_awake:.2f} trees awake of {model.ntree}"
     )
     print(
         f"continuous play, sleep on:  {on_us:.1f} us in mj_step, {on_all:.1f} us per control step in all, "

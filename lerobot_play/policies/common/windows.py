@@ -198,13 +198,13 @@ class FrameTable:
         last = self._take(last_rows)  # (B, D)
         prev_rows = self.previous_rows(rows)  # (B,)
         previous = self._take(prev_rows)  # (B, D)
-        ahead = last
-        episode_last = self.episode_end[rows] - self.first_index - 1  # (B,) the episode's last row
+        ahead, step_ahead = last, None
+        if lookahead > 0 or step_horizon > 0:
+            episode_last = self.episode_end[rows] - self.first_index - 1  # (B,) the episode's last row
         if lookahead > 0:
             extra = torch.randint(0, lookahead + 1, rows.shape, generator=generator, device="cpu").to(device)
             ahead_rows = torch.minimum(last_rows + extra, episode_last)  # (B,)
             ahead = self._take(ahead_rows)  # (B, D)
-        step_ahead = None
         if step_horizon > 0:
             k = torch.randint(1, step_horizon + 1, gather.shape, generator=generator, device="cpu").to(device)
             step_rows = torch.minimum(gather + k, episode_last.unsqueeze(1))  # (B, T)

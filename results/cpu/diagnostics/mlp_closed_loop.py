@@ -139,10 +139,11 @@ def train(
     """Adam on random batches: ``BATCH`` i.i.d. frames, or ``windows``' batches with their window goals."""
     torch.manual_seed(seed)
     x, y = policy.scale(inputs), policy.targets(actions)
-    goal_cols = slice(2 * FULL, 3 * FULL)
-    scaled_states = torch.tensor(
-        (inputs[:, :FULL] - policy.x_mean[goal_cols]) / policy.x_std[goal_cols], dtype=torch.float32
-    )  # every state, scaled as a goal
+    if windows is not None:  # every state, scaled as a goal
+        goal_cols = slice(2 * FULL, 3 * FULL)
+        scaled_states = torch.tensor(
+            (inputs[:, :FULL] - policy.x_mean[goal_cols]) / policy.x_std[goal_cols], dtype=torch.float32
+        )
     opt = torch.optim.Adam(policy.net.parameters(), LR)
     t0 = time.perf_counter()
     for step in range(1, steps + 1):
@@ -189,9 +190,9 @@ def main() -> None:
     args = parser.parse_args()
     if args.horizon < 1:
         parser.error(f"--horizon: expected an integer >= 1, got {args.horizon}")
-    torch.set_num_threads(1)
     if args.batch_windows < 1:
         parser.error(f"--batch_windows: expected an integer >= 1, got {args.batch_windows}")
+    torch.set_num_threads(1)
     inputs, actions, last = training_arrays(args.dataset, args.goal, args.horizon, args.seed)
     print(f"{args.dataset}: {len(inputs)} frames, goal={args.goal} horizon={args.horizon} head={args.head}")
     policy = MLPPolicy(inputs, actions, args.head)
