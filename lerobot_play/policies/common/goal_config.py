@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 from lerobot.configs import NormalizationMode
 
 from lerobot_play.policies.common.discretized_logistic import SELECTION_MODES
+from lerobot_play.policies.common.feedforward import DECODER_TYPES
+from lerobot_play.policies.common.gaussian_head import ACTION_HEADS
 from lerobot_play.policies.common.goals import GOAL_SPACES, goal_dim
 from lerobot_play.policies.common.play_config import PlayPolicyConfig, default_normalization
 from lerobot_play.policies.common.recurrent import RNN_TYPES
@@ -27,10 +29,20 @@ class GoalConditionedConfig(PlayPolicyConfig):
             action bins span each dimension's dataset ``[min, max]``). The goal uses the state's stats.
         goal_space: ``"full"`` (19-D goal: robot 8 + environment 11, LfP) or ``"env"`` (the 11
             environment dims only, the arm pose is left free).
-        rnn_type: decoder cell, ``"lstm"`` (paper) or ``"gru"``.
+        decoder_type: ``"rnn"`` (paper: a recurrent decoder of ``rnn_type`` cells) or ``"mlp"`` (not in the
+            paper: ``decoder_num_layers`` ReLU layers that read each step on its own, no memory; see
+            :mod:`~lerobot_play.policies.common.feedforward`). ``replan_every`` then only matters for
+            LMP's plan; ``input_skip_size`` must be 0 (the decoder is already feed-forward).
+        rnn_type: decoder cell, ``"lstm"`` (paper) or ``"gru"`` (``decoder_type="rnn"``).
         decoder_num_layers: stacked decoder layers (paper-size: 2).
         decoder_hidden_size: units per decoder layer (paper-size: 2048; CPU-size: 256).
-        num_mixture_components: logistic components per action dimension (paper: 10).
+        action_head: ``"logistic"`` (paper: a mixture of discretized logistics per action dimension) or
+            ``"gaussian"`` (not in the paper: one Gaussian of fixed std ``action_std`` per dimension, i.e. a
+            squared-error loss, which learns the mean far faster at CPU budgets; see
+            :mod:`~lerobot_play.policies.common.gaussian_head`).
+        action_std: the fixed std of the ``"gaussian"`` head, in normalized action units (the actions span
+            [-1, 1]); it scales the NLL against LMP's KL term and sets the spread of sampled actions.
+        num_mixture_components: logistic components per action dimension (paper: 10; ``"logistic"`` head).
         num_action_bins: bins per action dimension (paper: 256).
         log_scale_min: lower clamp on each component's log-scale (PixelCNN++: -7).
         input_clip: normalized state and goal inputs are clipped to ``[-input_clip, input_clip]``.
@@ -69,9 +81,12 @@ class GoalConditionedConfig(PlayPolicyConfig):
     goal_space: str = "full"
 
     # Decoder pi(a_t | s_t, s_g[, z]).
+    decoder_type: str = "rnn"
     rnn_type: str = "lstm"
     decoder_num_layers: int = 2
     decoder_hidden_size: int = 2048
+    action_head: str = "logistic"
+    action_std: float = 0.1
     num_mixture_components: int = 10
     num_action_bins: int = 256
     log_scale_min: float = -7.0
@@ -99,10 +114,17 @@ class GoalConditionedConfig(PlayPolicyConfig):
     def __post_init__(self) -> None:
         super().__post_init__()
         self._check_choice("goal_space", self.goal_space, GOAL_SPACES)
+        self._check_choice("decoder_type", self.decoder_type, DECODER_TYPES)
         self._check_choice("rnn_type", self.rnn_type, RNN_TYPES)
+        self._check_choice("action_head", self.action_head, ACTION_HEADS)
         self._check_choice("action_selection", self.action_selection, SELECTION_MODES)
         self._check_dtype()
         self._check_input_skip()
+        if self.decoder_type == "mlp" and self.input_skip_size:
+            raise ValueError(
+                f"{type(self).__name__}.input_skip_size={self.input_skip_size} with decoder_type='mlp': expected "
+                "0 (the skip is a feed-forward path around a recurrent core; an MLP decoder has none)"
+            )
         positive_ints = (
             "decoder_num_layers",
             "decoder_hidden_size",
@@ -118,7 +140,7 @@ class GoalConditionedConfig(PlayPolicyConfig):
             self.window_max_length >= self.window_min_length,
             f">= window_min_length ({self.window_min_length})",
         )
-        for name in ("temperature", "optimizer_lr", "input_clip"):
+        for name in ("temperature", "optimizer_lr", "input_clip", "action_std"):
             self._check(name, getattr(self, name) > 0, "> 0")
         self._check("goal_lookahead", self.goal_lookahead >= 0, ">= 0")
         self._check("step_goal_horizon", self.step_goal_horizon >= 0, ">= 0")

@@ -25,13 +25,18 @@ from lerobot_play.policies.common.discretized_logistic import (
     DiscretizedLogisticHead,
     DiscretizedLogisticMixture,
 )
+from lerobot_play.policies.common.feedforward import make_decoder_core
+from lerobot_play.policies.common.gaussian_head import FixedScaleGaussian, GaussianHead
 from lerobot_play.policies.common.goal_config import GoalConditionedConfig
 from lerobot_play.policies.common.goals import hindsight_goal, last_real_step, select_goal_dims
 from lerobot_play.policies.common.input_skip import make_input_skip
-from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
+from lerobot_play.policies.common.recurrent import RecurrentState
 from lerobot_play.policies.common.state_delta import StateDelta
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
+
+ActionDistribution = DiscretizedLogisticMixture | FixedScaleGaussian
+"""What a goal decoder's head returns: ``log_prob(x)`` (..., A) and ``select(mode, temperature)``."""
 
 
 @dataclass
@@ -152,9 +157,7 @@ class GoalWindowSource:
         )
 
 
-def masked_action_nll(
-    dist: DiscretizedLogisticMixture, actions: Tensor, is_pad: Tensor
-) -> tuple[Tensor, Tensor]:
+def masked_action_nll(dist: ActionDistribution, actions: Tensor, is_pad: Tensor) -> tuple[Tensor, Tensor]:
     """Action NLL summed over action dims, averaged over real steps.
 
     Args:
@@ -174,6 +177,8 @@ def masked_action_nll(
 class GoalConditionedDecoder(nn.Module):
     """pi(a_t | s_t, s_g, z): a recurrent core over ``[s_t, s_g, z]`` and a discretized-logistic head.
 
+    With ``decoder_type="mlp"`` the core is a per-step MLP instead (:mod:`~lerobot_play.policies.common.feedforward`).
+
     With ``state_delta_input`` the core reads ``[s_t, s_g, z, delta_t]`` and the head ``[h_t, delta_t]``; with
     ``input_skip_size`` the head also reads an MLP of the core's input.
 
@@ -188,16 +193,16 @@ class GoalConditionedDecoder(nn.Module):
         delta_dim = config.state_delta_dim
         self.delta = StateDelta(config.state_dim, config.input_clip) if delta_dim else None
         input_size = config.state_dim + config.goal_dim + latent_dim + delta_dim
-        self.core = RecurrentCore(
-            input_size, config.decoder_hidden_size, config.decoder_num_layers, config.rnn_type
+        self.core = make_decoder_core(
+            config.decoder_type,
+            input_size,
+            config.decoder_hidden_size,
+            config.decoder_num_layers,
+            config.rnn_type,
         )
         self.skip = make_input_skip(input_size, config.input_skip_size)
-        self.head = DiscretizedLogisticHead(
-            head_input_size(config.decoder_hidden_size, self.delta, self.skip),
-            config.action_dim,
-            config.num_mixture_components,
-            num_bins=config.num_action_bins,
-            log_scale_min=config.log_scale_min,
+        self.head = make_action_head(
+            config, head_input_size(config.decoder_hidden_size, self.delta, self.skip)
         )
 
     def _inputs(self, states: Tensor, goal: Tensor, z: Tensor | None) -> Tensor:
@@ -213,7 +218,7 @@ class GoalConditionedDecoder(nn.Module):
 
     def forward(
         self, states: Tensor, goal: Tensor, z: Tensor | None = None, previous: Tensor | None = None
-    ) -> DiscretizedLogisticMixture:
+    ) -> ActionDistribution:
         """Teacher-forced over a window from a zero state: states (B, T, S), goal (B, G), z (B, Z).
 
         ``previous`` (B, S) is the state before each window (``state_delta_input``; None: zero change at
@@ -229,8 +234,23 @@ class GoalConditionedDecoder(nn.Module):
         z: Tensor | None,
         rnn_state: RecurrentState,
         delta: Tensor | None = None,
-    ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
+    ) -> tuple[ActionDistribution, RecurrentState]:
         """One acting step: state (B, S), goal (B, G), z (B, Z), state change (B, S) -> mixture over
         (B, A) and the new RNN state."""
         inputs = self._inputs(state, goal, z)
         return decode_step(self.core, self.head, self.delta, inputs, delta, rnn_state, self.skip)
+
+
+def make_action_head(
+    config: GoalConditionedConfig, in_features: int
+) -> DiscretizedLogisticHead | GaussianHead:
+    """The decoder's action head: the paper's discretized-logistic mixture, or ``action_head="gaussian"``."""
+    if config.action_head == "gaussian":
+        return GaussianHead(in_features, config.action_dim, config.action_std)
+    return DiscretizedLogisticHead(
+        in_features,
+        config.action_dim,
+        config.num_mixture_components,
+        num_bins=config.num_action_bins,
+        log_scale_min=config.log_scale_min,
+    )
