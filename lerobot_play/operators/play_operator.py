@@ -32,13 +32,14 @@ from lerobot_play.operators import free_play as fp
 from lerobot_play.operators import skills as sk
 from lerobot_play.operators.attempts import TREMOR_RANGE, attempt
 
-PRODUCER = "play_operator/v2"
+PRODUCER = "play_operator/v3"
 """Producer id stored with every frame this operator records."""
 
 ABANDON_PROB = 0.08
 """Chance that a task attempt is abandoned part way (a partial attempt)."""
 RETRY_PROB = 0.6
-"""Chance that an abandoned attempt is retried right away."""
+"""Chance that an abandoned attempt is retried right away (one stopped part way on purpose, not one that ran
+out of time: that is a failure, and failures make a behaviour less likely, see ``FAILURE_DISCOUNT``)."""
 FAILURE_DISCOUNT = 0.35
 """Choice-weight factor per consecutive failed attempt of a behaviour (frustration: try something else)."""
 SUCCESS_CHECK_STEPS = 4
@@ -92,6 +93,7 @@ class PlayOperator:
     _gen: Iterator[np.ndarray] | None = None
     _steps_in_behaviour: int = 0
     _budget: int = 0
+    _abandoning: bool = False
     _retry: _Option | None = None
     _last: _Option | None = None
     _fails: Counter = field(default_factory=Counter)
@@ -145,7 +147,8 @@ class PlayOperator:
         if self._last.is_task and not self._succeeded and self._steps_in_behaviour % SUCCESS_CHECK_STEPS == 0:
             self._succeeded = bool(achieved_tasks(self._behaviour_start, self.ctx.scene))
         if self._steps_in_behaviour > self._budget:
-            self._finish(abandoned=True)
+            # a chosen early stop is a partial attempt (maybe retried); running out of time is a failure
+            self._finish(abandoned=self._abandoning)
             return None
         try:
             return next(self._gen)
@@ -165,6 +168,7 @@ class PlayOperator:
         full = int(MAX_BEHAVIOUR_S * _FPS)
         abandon = option.is_task and self.rng.random() < ABANDON_PROB
         self._budget = int(self.rng.integers(20, 120)) if abandon else full
+        self._abandoning = abandon
 
     def _finish(self, abandoned: bool) -> None:
         self._gen = None

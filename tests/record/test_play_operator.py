@@ -125,3 +125,31 @@ def test_stand_up_puts_a_held_block_upright_on_the_desk():
         _run(env, op, skills.stand_up(op.ctx), env.start_state)
         upright += op.ctx.scene.block_long_axis_up() > 0.94 and not holding(op.ctx.scene)
     assert upright == 2
+
+
+@pytest.mark.parametrize("abandon", [False, True])
+def test_an_attempt_that_runs_out_of_time_is_a_failure_not_a_partial_attempt(abandon):
+    """Only an attempt stopped part way on purpose counts as abandoned (and may be retried at once); one that
+    runs for the full MAX_BEHAVIOUR_S without finishing is a failure, discounted like any other."""
+    from lerobot_play.operators import play_operator as po
+
+    def hopeless(ctx):
+        while True:
+            yield ctx.mover.idle()
+
+    env = make_play_env()
+    obs, _ = env.reset(seed=0)
+    op = PlayOperator(seed=0)
+    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    op._options = lambda: [po._Option("push_red", hopeless, 1.0)]
+    op._start(op._choose())
+    if abandon:  # as _start does with ABANDON_PROB
+        op._abandoning, op._budget = True, 30
+    assert op._budget == (30 if abandon else int(po.MAX_BEHAVIOUR_S * F.FPS))
+    finished = []
+    finish = op._finish
+    op._finish = lambda abandoned: (finished.append(abandoned), finish(abandoned))
+    for _ in range(op._budget + 1):
+        op.act(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    assert finished == [abandon]
+    assert op._fails["push_red"] == 1  # neither is a success

@@ -44,6 +44,10 @@ STALL_STEPS = 10
 """A move whose end effector advanced less than ``STALL_DIST`` in this many steps is blocked (steps)."""
 STALL_DIST = 0.005
 """See ``STALL_STEPS`` (m)."""
+COMMANDED_TREMORS = 4.0
+"""A move's target counts as at its goal within ``1e-4`` m plus this many tremor stds (the tremor moves the
+target by about one std every step, so without the allowance a blocked move with tremor never stalls out and
+waits for its ``max_steps``)."""
 YAW_STALL = 0.01
 """A yaw error that shrank less than this in ``STALL_STEPS`` steps no longer improves (rad)."""
 LEVEL_RATE = 0.9
@@ -269,7 +273,10 @@ class Mover:
             if _norm(goal - self.ee) < tol and yaw_err < yaw_tol:
                 return True
             history.append((self.ee, yaw_err))
-            commanded = dist < 1e-4 and (yaw is None or abs(wrap_angle(yaw - self.yaw)) < 1e-3)
+            # with tremor the target jitters about the goal by ~tremor every step: it is still there
+            commanded = dist < 1e-4 + COMMANDED_TREMORS * self.tremor and (
+                yaw is None or abs(wrap_angle(yaw - self.yaw)) < 1e-3
+            )
             if stall and commanded and len(history) > STALL_STEPS:
                 old_ee, old_yaw_err = history[-1 - STALL_STEPS]
                 still = _norm(self.ee - old_ee) < STALL_DIST
