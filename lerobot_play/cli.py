@@ -3,12 +3,19 @@
 Each command lives in its own module with a ``main(argv: list[str]) -> None`` that parses LeRobot-style
 ``--key=value`` flags (draccus) and calls library code. Modules are imported only when their command runs,
 so ``lerobot-play --help`` is instant.
+
+``--numerics=portable`` (anywhere on the command line, for any command) runs the command with AVX2-level
+numpy and OpenBLAS kernels, so that seeded play data is the same on AVX2 and AVX-512 CPUs
+(:mod:`lerobot_play.numerics`); ``--numerics=native`` (the default) uses what the CPU offers.
 """
 
 from __future__ import annotations
 
 import importlib
+import os
 import sys
+
+from lerobot_play.numerics import reexec_argv, split_numerics_flag
 
 # command -> (module, one-line help). Keep sorted.
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -33,6 +40,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "push/pull datasets and policy checkpoints to the Hub or a Hub mirror",
     ),
     "make-suite": ("lerobot_play.scripts.make_suite", "generate the held-out evaluation suite (solver runs)"),
+    "numerics": (
+        "lerobot_play.scripts.numerics",
+        "which float kernels this machine uses, and the portable environment (--numerics=portable)",
+    ),
     "pipeline": (
         "lerobot_play.scripts.pipeline",
         "Algorithm 1 end to end: play -> Play-BC -> cloned -> LMP -> eval",
@@ -52,7 +63,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
 
 def _usage() -> str:
     width = max(len(name) for name in COMMANDS)
-    lines = ["usage: lerobot-play <command> [--key=value ...]", "", "commands:"]
+    lines = ["usage: lerobot-play <command> [--key=value ...] [--numerics=native|portable]", "", "commands:"]
     lines += [f"  {name:<{width}}  {help_}" for name, (_, help_) in sorted(COMMANDS.items())]
     lines += ["", "`lerobot-play <command> --help` lists a command's flags."]
     return "\n".join(lines)
@@ -60,6 +71,14 @@ def _usage() -> str:
 
 def main(argv: list[str] | None = None) -> None:
     argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        mode, argv = split_numerics_flag(argv)
+    except ValueError as err:
+        sys.exit(f"lerobot-play: {err}")
+    again = reexec_argv(mode, argv)
+    if again is not None:
+        sys.stdout.flush()
+        os.execve(again[0][0], again[0], again[1])
     if not argv or argv[0] in ("-h", "--help"):
         print(_usage())
         return

@@ -21,7 +21,7 @@ if TYPE_CHECKING:
 
 
 def hardware() -> dict:
-    """CPU model, cores, GPU (if torch sees one) and the library versions."""
+    """CPU model, cores, GPU (if torch sees one), the library versions and the float kernels in use."""
     cpu = platform.processor() or platform.machine()
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -38,8 +38,11 @@ def hardware() -> dict:
             versions[dist] = "not installed"
     import torch
 
+    from lerobot_play.numerics import describe
+
     gpu = torch.cuda.get_device_name(0) if torch.cuda.is_available() else "none (CPU only)"
-    return {"cpu": cpu, "cores": os.cpu_count(), "gpu": gpu, "python": platform.python_version(), **versions}
+    hw = {"cpu": cpu, "cores": os.cpu_count(), "gpu": gpu, "python": platform.python_version(), **versions}
+    return {**hw, "numerics": describe()}
 
 
 def dataset_summary(root: Path) -> dict:

@@ -98,6 +98,7 @@ class RecordConfig:
 def run(cfg: RecordConfig) -> None:
     """Record according to ``cfg`` and print a summary."""
     from lerobot_play.datasets.writer import PlayDatasetWriter
+    from lerobot_play.numerics import describe
 
     producer = PRODUCERS.get(cfg.operator) or _scripted_producer(cfg.execution_noise)
     size = (cfg.image_size, cfg.image_size)
@@ -131,6 +132,7 @@ def run(cfg: RecordConfig) -> None:
                 f"{cfg.output_dir}: {writer.num_episodes} episodes ({writer.num_episodes - before} new), "
                 f"{frames} frames = {frames / F.FPS / 60:.1f} min of play; this run took {wall:.1f} s"
             )
+            print(f"numerics: {describe()} (the same seed gives the same bytes only with the same numerics)")
     finally:
         if gamepad is not None:
             gamepad.close()
