@@ -54,7 +54,9 @@ def test_bad_values_name_what_was_expected():
         FixedScaleGaussian(torch.zeros(2), 0.0)
     with pytest.raises(ValueError, match="temperature must be > 0, got 0"):
         FixedScaleGaussian(torch.zeros(2), 0.1).sample(0)
-    with pytest.raises(ValueError, match=r"action selection mode must be one of \('sample', 'mode', 'mean'\)"):
+    with pytest.raises(
+        ValueError, match=r"action selection mode must be one of \('sample', 'mode', 'mean'\)"
+    ):
         FixedScaleGaussian(torch.zeros(2), 0.1).select("median")
     with pytest.raises(ValueError, match=r"GCBCConfig.action_head must be one of \('logistic', 'gaussian'\)"):
         GCBCConfig(action_head="mdn")

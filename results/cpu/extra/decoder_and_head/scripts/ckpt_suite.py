@@ -1,0 +1,42 @@
+"""Roll a gcbc/lmp checkpoint out on the suite with ``suite_rollout`` (not ``lerobot-eval``): the check that
+both give the same success count.
+
+    python ckpt_suite.py CHECKPOINT_DIR [sample|mode|mean]
+"""
+
+import sys
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "diagnostics"))
+from goal_checkpoint import act, load_goal_policy  # noqa: E402
+from suite_rollout import rollout  # noqa: E402
+
+from lerobot_play.envs.playroom.suite import load_suite  # noqa: E402
+from lerobot_play.envs.playroom.tasks import TASK_NAMES  # noqa: E402
+
+INSTANCES = 5
+
+
+def main() -> None:
+    torch.set_num_threads(1)
+    torch.manual_seed(0)
+    policy, pre, post = load_goal_policy(Path(sys.argv[1]))
+    if len(sys.argv) > 2:
+        policy.config.action_selection = sys.argv[2]
+    suite, total = load_suite(), 0
+
+    def make(obs):
+        policy.reset()
+        return lambda o: act(policy, pre, post, o)
+
+    for task in TASK_NAMES:
+        wins = sum(rollout(task, inst, make).success_at is not None for inst in suite[task][:INSTANCES])
+        total += wins
+        print(task, wins, flush=True)
+    print(f"success={total}/{len(TASK_NAMES) * INSTANCES}")
+
+
+if __name__ == "__main__":
+    main()
