@@ -32,7 +32,7 @@ from lerobot_play.operators import free_play as fp
 from lerobot_play.operators import skills as sk
 from lerobot_play.operators.attempts import TREMOR_RANGE, attempt
 
-PRODUCER = "play_operator/v3"
+PRODUCER = "play_operator/v4"
 """Producer id stored with every frame this operator records."""
 
 ABANDON_PROB = 0.08

@@ -86,7 +86,10 @@ class _ReferenceMover(M.Mover):
     def _yaw_step(self, goal, rate):
         if goal is None:
             return 0.0
-        return float(np.clip(M.wrap_angle(goal - self.yaw), -rate * M.DT, rate * M.DT))
+        turn = M.wrap_angle(goal - self.yaw)
+        if abs(self.yaw + turn) > np.pi:
+            turn -= np.sign(turn) * 2.0 * np.pi
+        return float(np.clip(turn, -rate * M.DT, rate * M.DT))
 
 
 def _state(m: M.Mover) -> list:
@@ -131,6 +134,7 @@ def test_fast_mover_matches_numpy_reference_bitwise(seed):
         for a, b in zip(_state(fast), _state(ref), strict=True):
             assert np.asarray(a).tobytes() == np.asarray(b).tobytes(), step
         assert fast._yaw_step(0.7, 2.0) == ref._yaw_step(0.7, 2.0)
+        assert fast._yaw_step(-2.9, 2.0) == ref._yaw_step(-2.9, 2.0)
 
 
 def test_log_and_exp_match_numpy_reference_bitwise():

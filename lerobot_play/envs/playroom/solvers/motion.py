@@ -234,9 +234,19 @@ class Mover:
         return _clip(goal - self.finger_target, -rate * DT, rate * DT)
 
     def _yaw_step(self, goal: float | None, rate: float) -> float:
+        """This step's yaw turn towards ``goal``: the short way round, unless that passes +-pi.
+
+        Yaw is measured from home and the wrist cannot turn through +-pi (its joint stops at +-2.9 rad), so a
+        turn whose short way crosses +-pi goes the long way instead, inside the wrist's range. Before
+        (operator v3 and earlier) the target yaw went through +-pi while the hand stopped at the joint limit,
+        up to ~45 degrees off the block's faces, and most grasps from such a wrist pose missed.
+        """
         if goal is None:
             return 0.0
-        return float(_clamp(wrap_angle(goal - self.yaw), -rate * DT, rate * DT))
+        turn = wrap_angle(goal - self.yaw)
+        if abs(self.yaw + turn) > math.pi:
+            turn -= math.copysign(2.0 * math.pi, turn)
+        return float(_clamp(turn, -rate * DT, rate * DT))
 
     # ------------------------------------------------------------------ primitives
     def move_to(
