@@ -19,6 +19,7 @@ import ctypes
 import glob
 import os
 import platform
+import re
 from pathlib import Path
 
 NUMERICS_FLAG = "--numerics"
@@ -32,10 +33,18 @@ PORTABLE_ENV: dict[str, str] = {
 """Environment for AVX2-level kernels on any x86-64 CPU with AVX2 (a no-op on an AVX2 machine)."""
 
 
+def _normalized(key: str, value: str | None) -> object:
+    if value is None:
+        return None
+    if key == "NPY_DISABLE_CPU_FEATURES":  # numpy takes comma-, tab- or space-separated names
+        return frozenset(re.split(r"[,\s]+", value.strip().upper())) - {""}
+    return value.strip().lower()
+
+
 def portable_env_active(environ: dict[str, str] | None = None) -> bool:
     """True when every :data:`PORTABLE_ENV` variable has its portable value in ``environ`` (default: ours)."""
     environ = os.environ if environ is None else environ
-    return all(environ.get(key) == value for key, value in PORTABLE_ENV.items())
+    return all(_normalized(k, environ.get(k)) == _normalized(k, v) for k, v in PORTABLE_ENV.items())
 
 
 def split_numerics_flag(argv: list[str]) -> tuple[str, list[str]]:

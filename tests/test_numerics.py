@@ -55,6 +55,14 @@ def test_reexec_only_when_portable_is_asked_for_and_not_yet_in_effect(monkeypatc
     for key, value in numerics.PORTABLE_ENV.items():
         monkeypatch.setenv(key, value)
     assert numerics.portable_env_active()
+    monkeypatch.setenv(
+        "NPY_DISABLE_CPU_FEATURES", numerics.PORTABLE_ENV["NPY_DISABLE_CPU_FEATURES"].replace(" ", ",")
+    )
+    assert numerics.portable_env_active()  # numpy's comma-separated spelling counts too
+    monkeypatch.setenv("NPY_DISABLE_CPU_FEATURES", "AVX512F")
+    assert not numerics.portable_env_active()
+    for key, value in numerics.PORTABLE_ENV.items():
+        monkeypatch.setenv(key, value)
     assert numerics.reexec_argv("portable", ["record"]) is None  # the re-executed process does not loop
 
 
