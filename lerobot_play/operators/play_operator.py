@@ -45,8 +45,9 @@ FAILURE_DISCOUNT = 0.35
 SUCCESS_CHECK_STEPS = 4
 """Steps between checks whether the attempt in progress has achieved a task (transients such as a
 button press count)."""
-STAND_UP_WEIGHT = 2.5
-"""Choice weight of standing a held lying block on its end (the way to grasp_upright and knock)."""
+STAND_UP_WEIGHT = 5.0
+"""Choice weight of standing a held lying block on its end: the only way to grasp_upright and knock, and it
+succeeds about one time in three, hence twice the weight of the other things to do with a held block (v4)."""
 MAX_BEHAVIOUR_S = 10.0
 """A behaviour that runs longer than this is cut off (s)."""
 _FPS = F.FPS
@@ -193,7 +194,7 @@ class PlayOperator:
     def _options(self) -> list[_Option]:
         s = self.ctx.scene
         free = self.free_play_weight
-        if holding(s):
+        if holding(s) and not _in_drawer(s):  # fingers shut on a block still in the drawer: a failed lift
             return [
                 _Option("place_on_desk", sk.place_on_desk, 1.5, is_task=False),
                 _Option(

@@ -153,3 +153,32 @@ def test_an_attempt_that_runs_out_of_time_is_a_failure_not_a_partial_attempt(aba
         op.act(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
     assert finished == [abandon]
     assert op._fails["push_red"] == 1  # neither is a success
+
+
+def test_fingers_shut_on_a_block_still_in_the_drawer_is_not_holding_it():
+    """A failed grasp_lift can leave the fingers closed around a block that stayed in the drawer; v3 took
+    that for holding it and chose stand-ups and placements that could never work (operator v4)."""
+    import dataclasses
+
+    env = make_play_env()
+    obs, _ = env.reset(seed=0)
+    op = PlayOperator(seed=0)
+    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    scene = op.ctx.scene
+    stuck = dataclasses.replace(
+        scene,
+        block_pos=np.array([0.31, -0.46, -0.09]),
+        ee_pos=np.array([0.31, -0.46, -0.05]),
+        fingers=np.array([0.025, 0.025]),
+        drawer=0.12,
+    )
+    assert holding(stuck)
+    op.ctx.scene = stuck
+    names = {o.name for o in op._options() if o.weight > 0}
+    assert not names & {"stand_up", "place_on_desk", "put_into_shelf", "wave_block"}
+    assert "grasp_lift" in names or "push_red" in names
+    lifted = dataclasses.replace(
+        stuck, block_pos=np.array([0.31, -0.3, 0.2]), ee_pos=np.array([0.31, -0.3, 0.2])
+    )
+    op.ctx.scene = lifted
+    assert "stand_up" in {o.name for o in op._options() if o.weight > 0}
