@@ -32,7 +32,7 @@ from lerobot_play.operators import free_play as fp
 from lerobot_play.operators import skills as sk
 from lerobot_play.operators.attempts import TREMOR_RANGE, attempt
 
-PRODUCER = "play_operator/v4"
+PRODUCER = "play_operator/v5"
 """Producer id stored with every frame this operator records."""
 
 ABANDON_PROB = 0.08
@@ -162,6 +162,7 @@ class PlayOperator:
         self.started[option.name] += 1
         self._last = option
         self.ctx.followers.clear()
+        self.ctx.mover.resync_yaw()  # v5: plan turns from where the hand's target really points
         self._gen = option.make(self.ctx)
         self._behaviour_start = self.ctx.scene
         self._succeeded = False
@@ -260,8 +261,10 @@ def _in_drawer(s: SceneState) -> bool:
 
 def _graspable_in_drawer(s: SceneState) -> bool:
     """The grasp_lift solver takes a lying block out of the open drawer at any heading (measured: 10/10 with
-    the long axis along x, 8/10 along y)."""
-    return s.block_long_axis_up() < 0.3
+    the long axis along x, 8/10 along y), and a standing one (8/8, v5: a block standing in the drawer jams
+    it part-closed, and without a way to lift it out the drawer tasks became a sink of failed attempts)."""
+    up = s.block_long_axis_up()
+    return up < 0.3 or up > 0.7
 
 
 def _sweepable(s: SceneState) -> bool:

@@ -3,12 +3,17 @@ tremor and per-attempt parameters) achieve their tasks, and its stand-up makes a
 
 from __future__ import annotations
 
+import math
+
+import mujoco
 import numpy as np
 import pytest
 
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.human_play import make_play_env
+from lerobot_play.envs.playroom import layout, scenes
 from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.solvers.common import holding
 from lerobot_play.envs.playroom.state import SceneState
 from lerobot_play.envs.playroom.tasks import achieved_tasks
@@ -182,3 +187,53 @@ def test_fingers_shut_on_a_block_still_in_the_drawer_is_not_holding_it():
     )
     op.ctx.scene = lifted
     assert "stand_up" in {o.name for o in op._options() if o.weight > 0}
+
+
+@pytest.mark.parametrize(("pitch", "offered"), [(0.0, True), (math.pi / 2, True), (0.6, False)])
+def test_grasp_lift_is_offered_for_a_lying_or_standing_block_in_the_open_drawer(pitch, offered):
+    """A block standing in the drawer jams it part-closed; v4 offered grasp_lift only for a lying one, and
+    the drawer tasks became a sink of failed attempts (operator v5). A leaning block is left alone."""
+    import dataclasses
+
+    env = make_play_env()
+    obs, _ = env.reset(seed=0)
+    op = PlayOperator(seed=0)
+    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    op.ctx.scene = dataclasses.replace(
+        op.ctx.scene,
+        block_pos=np.array([0.26, -0.46, -0.065]),
+        block_euler=np.array([0.0, pitch, 0.0]),
+        drawer=0.147,
+    )
+    weights = {o.name: o.weight for o in op._options()}
+    assert (weights["grasp_lift"] > 0) == offered
+
+
+def test_the_grasp_lift_solver_takes_a_standing_block_out_of_the_drawer():
+    lifted = 0
+    for seed in range(3):
+        env = PlayroomEnv(task="grasp_lift", max_episode_steps=400)
+        obs, _ = env.reset(seed=seed)
+        env.physics.set_fixtures(env.physics.door_position(), 0.147)
+        standing = np.zeros(4)  # a heading, then -90 degrees about y: the long axis (local x) points up
+        mujoco.mju_mulQuat(
+            standing, scenes.yaw_quat(0.3 * seed), np.array([math.sqrt(0.5), 0, -math.sqrt(0.5), 0])
+        )
+        env.physics.set_block_pose(
+            [0.26, -0.456, layout.DRAWER_FLOOR_Z + layout.BLOCK_HALF_SIZE[0] + 0.002], standing
+        )
+        scenes.finish(env.physics)
+        env._start = env.physics.snapshot()
+        obs = env._observe()
+        assert (
+            SceneState.from_observation(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]).block_long_axis_up()
+            > 0.9
+        )
+        solver = make_solver("grasp_lift", rng=np.random.default_rng(seed))
+        solver.reset(obs)
+        for _ in range(400):
+            obs, _, terminated, truncated, info = env.step(solver.act(obs))
+            if terminated or truncated or solver.done:
+                break
+        lifted += bool(info["is_success"])
+    assert lifted >= 2

@@ -119,6 +119,26 @@ class Mover:
         self.rot_target, self.finger_target = other.rot_target.copy(), other.finger_target.copy()
         self._noise = other._noise.copy()
 
+    def target_heading(self) -> float:
+        """Heading of the orientation target (rad, from home): the yaw that levelling keeps."""
+        r = self.rot_target
+        return float(np.arctan2(r[1, 0], r[0, 0]))
+
+    def resync_yaw(self) -> float:
+        """Set the yaw the turns plan from (:attr:`yaw`, an integral of the commanded turns) to the heading of
+        the orientation target, and return how far it was off (rad).
+
+        The two part when the controller leashes the target to a hand that a contact holds back (turning
+        a block that resists) and when a tilt (:meth:`emit` with ``d_rot``) replaces the yaw command; the
+        integral then keeps the offset, and every later turn stops that far from its goal. In 32 minutes
+        of scripted play (operator v4) the offset reached 0.6 rad, and grasps came down that far off the
+        block's faces. The controller itself only ever sees increments, so this changes no target.
+        """
+        heading = self.target_heading()
+        off = wrap_angle(self.yaw - heading)
+        self.yaw = wrap_angle(heading)
+        return off
+
     def emit(
         self,
         d_pos: np.ndarray,
