@@ -50,9 +50,14 @@ def _grasp_after_turn(seed: int) -> bool | None:
     for action in wrist.turn_to(far, max_steps=120):
         obs, *_ = env.step(action)
         wrist.sync(scene_from_obs(obs).to_vector()[:8])
+    return _grasp_taking_over(env, obs, wrist, seed)
+
+
+def _grasp_taking_over(env: PlayroomEnv, obs: dict, hand: Mover, seed: int) -> bool:
+    """Run grasp_flat's solver from ``hand``'s mirror (a hand-over, as the play operator does)."""
     solver = make_solver("grasp_flat", rng=np.random.default_rng(seed))
     solver.reset(obs)
-    solver.mover.take_over(wrist)
+    solver.mover.take_over(hand)
     for _ in range(300):
         obs, _, terminated, truncated, info = env.step(solver.act(obs))
         if terminated or truncated or solver.done:
@@ -64,3 +69,21 @@ def test_grasp_succeeds_with_the_wrist_turned_far_the_other_way():
     outcomes = [r for r in (_grasp_after_turn(seed) for seed in range(40)) if r is not None][:6]
     assert len(outcomes) == 6
     assert sum(outcomes) >= 5, outcomes
+
+
+def _grasp_with_offset(seed: int, offset: float, resync: bool) -> bool:
+    """grasp_flat after a hand-over from a mover whose planning yaw is ``offset`` off its target's heading:
+    what a turn held back by a contact leaves behind (see test_yaw_resync.py)."""
+    env = PlayroomEnv(task="grasp_flat", max_episode_steps=500)
+    obs, _ = env.reset(seed=seed)
+    hand = Mover(np.random.default_rng(seed))
+    hand.sync(scene_from_obs(obs).to_vector()[:8], reset=True)
+    hand.yaw += offset
+    if resync:
+        hand.resync_yaw()
+    return _grasp_taking_over(env, obs, hand, seed)
+
+
+def test_a_grasp_after_a_yaw_offset_misses_unless_resynced():
+    assert sum(_grasp_with_offset(seed, 0.6, resync=False) for seed in range(6)) <= 1
+    assert sum(_grasp_with_offset(seed, 0.6, resync=True) for seed in range(6)) >= 5
