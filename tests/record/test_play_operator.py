@@ -3,6 +3,7 @@ tremor and per-attempt parameters) achieve their tasks, and its stand-up makes a
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
@@ -163,8 +164,6 @@ def test_an_attempt_that_runs_out_of_time_is_a_failure_not_a_partial_attempt(aba
 def test_fingers_shut_on_a_block_still_in_the_drawer_is_not_holding_it():
     """A failed grasp_lift can leave the fingers closed around a block that stayed in the drawer; v3 took
     that for holding it and chose stand-ups and placements that could never work (operator v4)."""
-    import dataclasses
-
     env = make_play_env()
     obs, _ = env.reset(seed=0)
     op = PlayOperator(seed=0)
@@ -193,8 +192,6 @@ def test_fingers_shut_on_a_block_still_in_the_drawer_is_not_holding_it():
 def test_grasp_lift_is_offered_for_a_lying_or_standing_block_in_the_open_drawer(pitch, offered):
     """A block standing in the drawer jams it part-closed; v4 offered grasp_lift only for a lying one, and
     the drawer tasks became a sink of failed attempts (operator v5). A leaning block is left alone."""
-    import dataclasses
-
     env = make_play_env()
     obs, _ = env.reset(seed=0)
     op = PlayOperator(seed=0)

@@ -212,7 +212,7 @@ class Mover:
     def _level_values(self) -> list[float]:
         """:meth:`_level` as three Python floats."""
         r = self.rot_target
-        yaw = float(np.arctan2(r[1, 0], r[0, 0]))
+        yaw = self.target_heading()
         c, s = np.cos(yaw), np.sin(yaw)
         level = np.array([c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]).reshape(3, 3)
         x, y, _ = _log_rotation_values(level @ r.T)  # its z (yaw) is commanded separately: 0
