@@ -9,7 +9,9 @@ Per control step (30 Hz):
 3. Target orientation = exp(action[3:6]) * target (world-frame axis-angle increment), kept within
    ``MAX_ROT_LEAD`` of the actual orientation.
 4. dq = J^T (J J^T + lambda^2 I)^-1 e + (I - J# J) k_null (q_home - q), e = [pos error; rot error];
-   the arm's position actuators get q + dq (clipped to the joint ranges).
+   the arm's position actuators get q + dq (at most ``MAX_JOINT_STEP`` per joint, inside the joint ranges).
+   A joint that q + dq would take past its range stops at it and the others are solved again without it
+   (``_resolve_at_limits``; v2, session 10): steps that clip no joint are unchanged.
 5. Finger targets += action[6:8], clipped to the finger range and kept within ``MAX_FINGER_LEAD`` of the
    actual opening (this bounds the grip force and keeps release immediate).
 """
@@ -161,9 +163,42 @@ class DeltaEEController:
         np.minimum(dq, MAX_JOINT_STEP, out=dq)
         np.maximum(dq, -MAX_JOINT_STEP, out=dq)
         np.add(q, dq, out=qt)
+        if (qt > self._qhi).any() or (qt < self._qlo).any():
+            self._resolve_at_limits(q)
+            np.minimum(dq, MAX_JOINT_STEP, out=dq)
+            np.maximum(dq, -MAX_JOINT_STEP, out=dq)
+            np.add(q, dq, out=qt)
         np.minimum(qt, self._qhi, out=qt)
         np.maximum(qt, self._qlo, out=qt)
         return qt
+
+    def _resolve_at_limits(self, q: np.ndarray) -> None:
+        """Joints that the solution drives past their range stop at it; the others take over their share.
+
+        Clipping those joints alone would leave part of the error uncorrected along a direction the IK
+        never sees. Wrist bent to its stop with an orientation target beyond it, the hand then drifted
+        with its leashed position target (a failed stand-up, 0.6 m off the desk in 20 s). Here the clamped
+        joints' step is fixed at their limit, their columns leave J and the rest is solved again (up to 7
+        rounds, one per joint). Fills ``self._dq``; steps that clip nothing never come here.
+        """
+        j, dq, z = self._j, self._dq, self._z
+        free = np.ones(7, dtype=bool)
+        for _ in range(7):
+            qt = q + np.clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP)
+            newly = free & ((qt > self._qhi) | (qt < self._qlo))
+            if not newly.any():
+                return
+            free &= ~newly
+            fixed = np.clip(qt, self._qlo, self._qhi) - q
+            dq_fixed = np.where(free, 0.0, np.where(newly, fixed, dq))
+            jf = j * free
+            zf = z * free
+            rhs = self._err - j @ dq_fixed - jf @ zf
+            a6 = jf @ jf.T + self._lam2_eye
+            mujoco.mju_cholFactor(a6, 0.0)
+            y = np.zeros(6)
+            mujoco.mju_cholSolve(y, a6, rhs)
+            dq[:] = np.where(free, jf.T @ y + zf, dq_fixed)
 
     def _update_finger_targets(self, a: list[float]) -> np.ndarray:
         """Integrate, leash to the actual opening, clip to the finger range."""
