@@ -27,12 +27,12 @@ from lerobot_play.envs.playroom import layout
 from lerobot_play.envs.playroom.solvers.common import holding
 from lerobot_play.envs.playroom.solvers.motion import Mover
 from lerobot_play.envs.playroom.state import SceneState
-from lerobot_play.envs.playroom.tasks import achieved_tasks
+from lerobot_play.envs.playroom.tasks import TASK_NAMES, achieved_tasks
 from lerobot_play.operators import free_play as fp
 from lerobot_play.operators import skills as sk
 from lerobot_play.operators.attempts import TREMOR_RANGE, attempt
 
-PRODUCER = "play_operator/v5"
+PRODUCER = "play_operator/v6"
 """Producer id stored with every frame this operator records."""
 
 ABANDON_PROB = 0.08
@@ -48,6 +48,20 @@ button press count)."""
 STAND_UP_WEIGHT = 5.0
 """Choice weight of standing a held lying block on its end: the only way to grasp_upright and knock, and it
 succeeds about one time in three, hence twice the weight of the other things to do with a held block (v4)."""
+CURIOSITY_RANGE = (0.25, 4.0)
+"""Bounds of the curiosity factor on a task's choice weight (v6): ``((1 + mean) / (1 + n)) ** 2``, where ``n``
+is how often the operator has seen the task happen so far (in any behaviour, since its creation: scene resets
+do not clear it) and ``mean`` the same over all 18 tasks. A person tires of pushing the same button and goes
+for what they have rarely done; the factor is 1 while all counts are equal. Measured over 4 seeds x 32 min
+(docs/play_data.md): the square evens the tasks out more than the plain ratio (rarest task 5-10 vs 6-8)."""
+ENABLES = {
+    "stand_up": ("grasp_upright", "knock"),
+    "place_near_drawer": ("sweep",),
+    "drop_into_drawer": ("grasp_lift",),
+    "put_into_shelf": ("pull_out_of_shelf",),
+}
+"""The tasks a behaviour sets up (v6): its curiosity factor is the largest of its own and theirs, so the
+operator also goes for the moves that make a rarely seen task possible (a standing block for knock)."""
 MAX_BEHAVIOUR_S = 10.0
 """A behaviour that runs longer than this is cut off (s)."""
 _FPS = F.FPS
@@ -91,6 +105,8 @@ class PlayOperator:
     free_play_weight: float = 1.0
     behaviour: str = "idle"
     started: Counter = field(default_factory=Counter)
+    seen: Counter = field(default_factory=Counter)
+    """How often each task has happened during a behaviour so far (what curiosity is measured against)."""
     _gen: Iterator[np.ndarray] | None = None
     _steps_in_behaviour: int = 0
     _budget: int = 0
@@ -100,6 +116,7 @@ class PlayOperator:
     _fails: Counter = field(default_factory=Counter)
     _behaviour_start: SceneState | None = None
     _succeeded: bool = False
+    _seen_now: set = field(default_factory=set)
 
     def __post_init__(self) -> None:
         self.rng = np.random.default_rng(self.seed)
@@ -146,7 +163,9 @@ class PlayOperator:
     def _next(self) -> np.ndarray | None:
         self._steps_in_behaviour += 1
         if self._last.is_task and not self._succeeded and self._steps_in_behaviour % SUCCESS_CHECK_STEPS == 0:
-            self._succeeded = bool(achieved_tasks(self._behaviour_start, self.ctx.scene))
+            done = achieved_tasks(self._behaviour_start, self.ctx.scene)
+            self._seen_now.update(done)
+            self._succeeded = bool(done)
         if self._steps_in_behaviour > self._budget:
             # a chosen early stop is a partial attempt (maybe retried); running out of time is a failure
             self._finish(abandoned=self._abandoning)
@@ -166,6 +185,7 @@ class PlayOperator:
         self._gen = option.make(self.ctx)
         self._behaviour_start = self.ctx.scene
         self._succeeded = False
+        self._seen_now = set()
         self._steps_in_behaviour = 0
         full = int(MAX_BEHAVIOUR_S * _FPS)
         abandon = option.is_task and self.rng.random() < ABANDON_PROB
@@ -174,8 +194,10 @@ class PlayOperator:
 
     def _finish(self, abandoned: bool) -> None:
         self._gen = None
+        done = self._seen_now.union(achieved_tasks(self._behaviour_start, self.ctx.scene))
+        self.seen.update(done)
         if self._last is not None and self._last.is_task:
-            if self._succeeded or achieved_tasks(self._behaviour_start, self.ctx.scene):
+            if done:
                 self._fails[self._last.name] = 0
                 for name in self._fails:  # the scene changed: other failures are worth retrying sooner
                     self._fails[name] //= 2
@@ -189,8 +211,19 @@ class PlayOperator:
             option, self._retry = self._retry, None
             return option
         options = [o for o in self._options() if o.weight > 0]
-        weights = np.array([o.weight * FAILURE_DISCOUNT ** self._fails[o.name] for o in options])
+        weights = np.array(
+            [o.weight * FAILURE_DISCOUNT ** self._fails[o.name] * self.curiosity(o) for o in options]
+        )
         return options[int(self.rng.choice(len(options), p=weights / weights.sum()))]
+
+    def curiosity(self, option: _Option) -> float:
+        """The curiosity factor on ``option``'s choice weight (see ``CURIOSITY_RANGE``; 1 for free play)."""
+        tasks = (option.name,) * option.is_task + ENABLES.get(option.name, ())
+        if not tasks:
+            return 1.0
+        mean = sum(self.seen.values()) / len(TASK_NAMES)
+        lo, hi = CURIOSITY_RANGE
+        return max(min(max(((1.0 + mean) / (1.0 + self.seen[t])) ** 2, lo), hi) for t in tasks)
 
     def _options(self) -> list[_Option]:
         s = self.ctx.scene

@@ -234,3 +234,57 @@ def test_the_grasp_lift_solver_takes_a_standing_block_out_of_the_drawer():
                 break
         lifted += bool(info["is_success"])
     assert lifted >= 2
+
+
+def _option(name: str):
+    from lerobot_play.operators import play_operator as po
+
+    if name in po.TASK_NAMES:
+        return po._task(name, 1.0)
+    return po._Option(name, lambda ctx: iter(()), 1.0, is_task=False)
+
+
+def test_curiosity_favours_rarely_seen_tasks_within_its_bounds():
+    """v6: a task's choice weight is scaled by ((1 + mean count) / (1 + its count)) ** 2, clipped to
+    CURIOSITY_RANGE; 1 while nothing has been seen, 1 for free play, and a set-up move gets the factor of what
+    it enables."""
+    from collections import Counter
+
+    from lerobot_play.operators import play_operator as po
+
+    op = PlayOperator(seed=0)
+    assert all(op.curiosity(_option(n)) == 1.0 for n in ("push_red", "knock", "stand_up", "hover"))
+    op.seen = Counter(dict.fromkeys(po.TASK_NAMES, 10))
+    assert op.curiosity(_option("knock")) == pytest.approx(1.0)  # every task seen equally often
+    op.seen.update(push_red=8, push_blue=14, knock=-4)  # 18, 24, 6; mean = (180 + 18) / 18 = 11
+    assert op.curiosity(_option("knock")) == pytest.approx((12 / 7) ** 2)
+    assert op.curiosity(_option("push_red")) == pytest.approx((12 / 19) ** 2)
+    assert op.curiosity(_option("push_green")) == pytest.approx((12 / 11) ** 2)
+    assert op.curiosity(_option("stand_up")) == pytest.approx((12 / 7) ** 2)  # it sets knock up
+    assert op.curiosity(_option("hover")) == 1.0
+    lo, hi = po.CURIOSITY_RANGE
+    assert op.curiosity(_option("push_blue")) == lo  # (12 / 25) ** 2 = 0.23
+    op.seen.update(push_red=400)
+    assert op.curiosity(_option("knock")) == hi
+
+
+def test_the_operator_counts_the_tasks_it_sees_and_turns_to_others():
+    """It counts a button it pressed; after many red presses it picks push_red far less often than the
+    other two buttons at the same base weight."""
+    from collections import Counter
+
+    from lerobot_play.operators import play_operator as po
+
+    env = make_play_env()
+    op = _operator_at(env, 0)
+    op._options = lambda: [po._task(n, 1.0) for n in ("push_red", "push_green", "push_blue")]
+    obs, _ = env.reset(seed=0)
+    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    for _ in range(int(2 * po.MAX_BEHAVIOUR_S * F.FPS)):
+        obs, *_ = env.step(op.act(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]))
+        if op.seen:
+            break
+    assert sum(op.seen.values()) == 1 and next(iter(op.seen)) in ("push_red", "push_green", "push_blue")
+    op.seen = Counter(push_red=30, push_green=2, push_blue=2)
+    picks = Counter(op._choose().name for _ in range(300))
+    assert picks["push_red"] < 0.5 * min(picks["push_green"], picks["push_blue"])
