@@ -3,7 +3,7 @@ take over its share, instead of the whole step being clipped (``DeltaEEControlle
 
 Clip-only, a wrist bent to its stop with the orientation target beyond it left the rest of the error
 uncorrected, and the hand wandered off with its leashed position target: in the operator-v6 seed-0 trace a
-failed stand-up ended with the hand 1.1 m up, and nothing succeeded for the last 25 of 32 minutes."""
+failed stand-up ended with the hand 1.16 m above the desk, and nothing succeeded for the last 26 of 32 minutes."""
 
 from __future__ import annotations
 

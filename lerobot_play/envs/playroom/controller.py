@@ -177,9 +177,10 @@ class DeltaEEController:
 
         Clipping those joints alone would leave part of the error uncorrected along a direction the IK
         never sees. Wrist bent to its stop with an orientation target beyond it, the hand then drifted
-        with its leashed position target (a failed stand-up, 0.6 m off the desk in 20 s). Here the clamped
-        joints' step is fixed at their limit, their columns leave J and the rest is solved again (up to 7
-        rounds, one per joint). Fills ``self._dq``; steps that clip nothing never come here.
+        with its leashed position target (after a failed stand-up in a 32-minute operator trace: 1.16 m
+        above the desk, docs/playroom.md). Here the clamped joints' step is fixed at their limit, their
+        columns leave J and the rest is solved again (up to 7 rounds, one per joint). Fills ``self._dq``;
+        steps that clip nothing never come here.
         """
         j, dq, z = self._j, self._dq, self._z
         free = np.ones(7, dtype=bool)
