@@ -52,8 +52,9 @@ CURIOSITY_RANGE = (0.25, 4.0)
 """Bounds of the curiosity factor on a task's choice weight (v6): ``((1 + mean) / (1 + n)) ** 2``, where ``n``
 is how often the operator has seen the task happen so far (in any behaviour, since its creation: scene resets
 do not clear it) and ``mean`` the same over all 18 tasks. A person tires of pushing the same button and goes
-for what they have rarely done; the factor is 1 while all counts are equal. Measured over 4 seeds x 32 min
-(docs/play_data.md): the square evens the tasks out more than the plain ratio (rarest task 5-10 vs 6-8)."""
+for what they have rarely done; the factor is 1 while all counts are equal. Measured over seeds 0-3 x 32 min
+(docs/play_data.md, clip-only IK): the square evens the tasks out more than the plain ratio (rarest task 5-10
+vs 6-8)."""
 ENABLES = {
     "stand_up": ("grasp_upright", "knock"),
     "place_near_drawer": ("sweep",),
