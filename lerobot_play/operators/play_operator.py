@@ -3,7 +3,8 @@
 :class:`PlayOperator` chains behaviours chosen at random, without resets: attempts at the Playroom tasks
 (:mod:`.attempts`, driving the canonical task solvers), non-task moves of the held block (:mod:`.skills`)
 and free play (:mod:`.free_play`), with choice weights that depend on the scene (you can only close an open
-drawer, only put into the shelf what you hold). Some attempts are abandoned part way
+drawer, only put into the shelf what you hold) and, since v6, on how often each task has been seen so far (the
+rarely seen ones first: :meth:`PlayOperator.curiosity`). Some attempts are abandoned part way
 and retried, as in human play. It sees only the 19-D observation and emits 8-D delta actions through the
 same interface (and bounds) as a policy. The same seed gives the same actions for the same observations.
 
