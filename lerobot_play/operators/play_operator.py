@@ -117,8 +117,8 @@ class PlayOperator:
     _last: _Option | None = None
     _fails: Counter = field(default_factory=Counter)
     _behaviour_start: SceneState | None = None
-    _succeeded: bool = False
     _seen_now: set = field(default_factory=set)
+    """The tasks achieved so far in the behaviour in progress (checked every ``SUCCESS_CHECK_STEPS`` steps)."""
 
     def __post_init__(self) -> None:
         self.rng = np.random.default_rng(self.seed)
@@ -162,12 +162,15 @@ class PlayOperator:
         return self.ctx.mover.idle()
 
     # ------------------------------------------------------------------ internals
+    @property
+    def _succeeded(self) -> bool:
+        """Whether the behaviour in progress has achieved a task yet."""
+        return bool(self._seen_now)
+
     def _next(self) -> np.ndarray | None:
         self._steps_in_behaviour += 1
         if self._last.is_task and not self._succeeded and self._steps_in_behaviour % SUCCESS_CHECK_STEPS == 0:
-            done = achieved_tasks(self._behaviour_start, self.ctx.scene)
-            self._seen_now.update(done)
-            self._succeeded = bool(done)
+            self._seen_now.update(achieved_tasks(self._behaviour_start, self.ctx.scene))
         if self._steps_in_behaviour > self._budget:
             # a chosen early stop is a partial attempt (maybe retried); running out of time is a failure
             self._finish(abandoned=self._abandoning)
@@ -186,7 +189,6 @@ class PlayOperator:
         self.ctx.mover.resync_yaw()  # v5: plan turns from where the hand's target really points
         self._gen = option.make(self.ctx)
         self._behaviour_start = self.ctx.scene
-        self._succeeded = False
         self._seen_now = set()
         self._steps_in_behaviour = 0
         full = int(MAX_BEHAVIOUR_S * _FPS)
