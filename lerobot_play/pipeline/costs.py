@@ -1,42 +1,47 @@
 """Expected running time per stage, from costs measured on the 2-core development box (CPU, no GPU).
 
-The numbers were measured while other jobs kept the load average at 6-10 (see ``docs/pipeline.md``):
-a quiet machine is faster. The runner uses them for the plan (``--dry_run=true``) and the first ETA, then
-rescales the ETA by the measured/estimated ratio of the stages done so far.
+The numbers are the stage times of the `cpu` pipeline's session-11 run (2026-12-21) on a 2-core AMD EPYC
+with AVX-512 (Zen 4), two jobs at once, one torch thread each (see ``docs/pipeline.md``). Other CPUs differ:
+the AVX2 EPYC of sessions 1-7 was about 3.5x slower per training step. The runner uses them for the plan
+(``--dry_run=true``) and the first ETA, then rescales the ETA by the measured/estimated ratio of the stages
+done so far.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 from lerobot_play.pipeline.config import PipelineConfig
 
-CLI_STARTUP_S = 15.0
-"""Start of a stock LeRobot CLI process: imports + dataset/policy loading (measured 13-17 s, loaded box)."""
-RECORD_FRAMES_PER_S = 600.0
-"""Scripted play operator, frames/s (measured 637)."""
-CLONE_FRAMES_PER_S = 340.0
-"""Cloned play, tiny Play-BC, one worker, 6 envs (measured 341; docs/cloned_play.md for bigger runs)."""
-RANDOM_FRAMES_PER_S = 600.0
-"""Random exploration, one worker (measured 600)."""
-MERGE_S = 3.0
-"""In-process merge of a few datasets after the first LeRobot import (measured 1-3 s)."""
-EVAL_STEP_S = 0.02
-"""One control step of a 2-env eval batch, tiny LMP (measured 0.008-0.029 s wall on the loaded box)."""
+CLI_STARTUP_S = 8.0
+"""Start of a stock LeRobot CLI process: imports + dataset/policy loading (measured 6-9 s)."""
+RECORD_FRAMES_PER_S = 1300.0
+"""Scripted play operator, frames/s (measured: 57,600 frames in 48 s)."""
+CLONE_FRAMES_PER_S = 1100.0
+"""Cloned play, 2x256 Play-BC, one worker, 64 envs (measured: 54,000 frames in 53 s)."""
+RANDOM_FRAMES_PER_S = 1000.0
+"""Random exploration, one worker (measured 1,000-1,700)."""
+MERGE_FRAMES_PER_S = 2300.0
+"""``lerobot-edit-dataset --operation.type=merge`` of human + generated play (measured: 111,600 frames in
+23 s, 273,600 in 121 s)."""
+EVAL_STEP_S = 0.0025
+"""One control step of a 2-env eval batch, 2x128 LMP; a batch of B envs costs ``0.5 + 0.25 B`` times that
+(measured: 18 tasks x one 5-env batch of 240 steps, 25-34 s per stage with the start-up)."""
 TRAIN_STEP_S = {
-    # (policy, hidden size) -> s per step at batch 64, one torch thread, bf16, loaded box
-    ("play_bc", 64): 0.17,  # measured 0.083 s at batch 32
-    ("play_bc", 256): 0.64,  # measured 0.635 s
-    ("play_bc", 512): 1.3,
-    ("play_bc", 2048): 16.0,
-    ("lmp", 64): 0.28,  # measured 0.14 s at batch 32
-    ("lmp", 128): 0.47,  # measured 0.471 s
-    ("lmp", 256): 0.92,  # docs/lmp.md
-    ("lmp", 2048): 32.0,  # docs/lmp.md, paper size
+    # (policy, hidden size) -> s per step at batch 64, one torch thread, bf16, without the input skip
+    ("play_bc", 64): 0.055,  # scaled from the AVX2 box (0.17) by the 256-unit ratio
+    ("play_bc", 256): 0.20,  # measured 0.28 s with the skip (15,000 steps in 70m44s, another job beside it)
+    ("play_bc", 512): 0.41,  # scaled
+    ("play_bc", 2048): 5.0,  # scaled
+    ("lmp", 64): 0.065,  # scaled from the AVX2 box (0.28) by the 128-unit ratio
+    ("lmp", 128): 0.11,  # measured 0.14-0.17 s with the skip (7m52s-8m54s per 3,000-step stage)
+    ("lmp", 256): 0.21,  # scaled
+    ("lmp", 2048): 7.5,  # scaled
 }
-"""Measured (or, where marked in docs/pipeline.md, extrapolated) train step costs."""
+"""Measured (or, where marked, scaled from the older box's measurements) train step costs."""
 GPU_TRAIN_STEP_S = {
     # ASSUMED, not measured (no GPU lent to this task): cuDNN LSTM, batch 64 x 64 steps, one data-centre GPU
     ("play_bc", 1024): 0.03,
@@ -108,5 +113,7 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         per_step = EVAL_STEP_S * (0.5 + 0.25 * e.batch_size)  # the policy call is shared by the batch
         return CLI_STARTUP_S + tasks * batches * e.episode_length * per_step
     if group == "merge":
-        return MERGE_S
+        match = re.search(r"_(\d+(?:\.\d+)?)h_", " ".join(command))
+        frames = cfg.human.minutes * 60 * 30 + (float(match.group(1)) * FRAMES_PER_HOUR if match else 0.0)
+        return CLI_STARTUP_S + frames / MERGE_FRAMES_PER_S
     return 1.0
