@@ -43,6 +43,22 @@ def _env_std(checkpoint: Path) -> np.ndarray:
     raise FileNotFoundError(f"no normalizer stats in {checkpoint}")
 
 
+def progress(run, std: np.ndarray) -> tuple[float | None, float]:
+    """(scene gap closed, arm gap closed) of one rollout at its best step; the scene gap is None when the
+    task's goal moves no environment dimension by more than ``MOVED_STD`` of ``std``."""
+    states, goal = run.states(), run.goal
+    start, states = states[0], states[1:]
+    ee = np.linalg.norm(states[:, :3] - goal[:3], axis=1)  # (T,) m
+    arm = 1.0 - ee.min() / np.linalg.norm(start[:3] - goal[:3])
+    scene, scene_goal, scene_start = states[:, F.STATE_DIM :], goal[F.STATE_DIM :], start[F.STATE_DIM :]
+    moved = np.abs(scene_goal - scene_start) / std > MOVED_STD
+    if not moved.any():
+        return None, float(arm)
+    gap0 = np.linalg.norm(((scene_goal - scene_start) / std)[moved])
+    gaps = np.linalg.norm(((scene - scene_goal) / std)[:, moved], axis=1)
+    return float(1.0 - gaps.min() / gap0), float(arm)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("checkpoint", type=Path)
@@ -86,21 +102,11 @@ def main() -> None:
             closed, reach, wins = [], [], 0
             for i, inst in enumerate(suite[task][: args.instances]):
                 run = rollout(task, inst, partial(act, task, i))
-                states, goal, success = run.states(), run.goal, run.success_at is not None
-                start, states = states[0], states[1:]
-                ee = np.linalg.norm(states[:, :3] - goal[:3], axis=1)  # (T,) m
-                reach.append(1.0 - ee.min() / np.linalg.norm(start[:3] - goal[:3]))
-                wins += success
-                scene, scene_goal, scene_start = (
-                    states[:, F.STATE_DIM :],
-                    goal[F.STATE_DIM :],
-                    start[F.STATE_DIM :],
-                )
-                moved = np.abs(scene_goal - scene_start) / std > MOVED_STD
-                if moved.any():
-                    gap0 = np.linalg.norm(((scene_goal - scene_start) / std)[moved])
-                    gaps = np.linalg.norm(((scene - scene_goal) / std)[:, moved], axis=1)
-                    closed.append(1.0 - gaps.min() / gap0)
+                scene_closed, arm_closed = progress(run, std)
+                reach.append(arm_closed)
+                wins += run.success_at is not None
+                if scene_closed is not None:
+                    closed.append(scene_closed)
             totals[name].append((np.mean(closed), np.mean(reach)))
             row.append(f"{np.mean(closed):+5.2f} {np.mean(reach):+5.2f} {wins}/{len(reach)}".rjust(18))
         print(f"{task:20s} " + " ".join(row), flush=True)
