@@ -1,0 +1,70 @@
+"""Copy a finished `cpu` pipeline run into this folder: the report, commands, config, eval JSON and plots,
+the analyses and the training losses; no datasets or checkpoints.
+
+Absolute paths are rewritten: the run's folder to ``$OUT``, the repository to ``.`` (so the commands read as
+they would be typed from the repository root). The per-model training losses come from the
+``lerobot-train`` logs (every ``log_freq`` steps; the Gaussian head's NLL can be negative).
+
+Usage, from the repository root: ``.venv/bin/python results/cpu/collect.py RUN_DIR``
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+import shutil
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
+TEXT_FILES = ("report.md", "commands.sh", "pipeline_config.json")
+EVAL_FILES = ("eval_info.json", "eval_report.md", "eval_report.png")
+LOG_LINE = re.compile(r"ot_train\.py:\d+ step:\S+ .*? loss:(-?[0-9.]+)")
+LOG_FREQ = 100
+"""The pipeline's ``--log_freq``: LeRobot logs the step rounded (``step:1K``), so the n-th line is step n x 100."""
+
+
+def rewrite(text: str, run: Path) -> str:
+    """``text`` with the run folder as ``$OUT`` and the repository's paths relative to its root."""
+    text = text.replace(str(run), "$OUT")
+    text = text.replace(f"{REPO}/.venv/bin/", "").replace(f"{REPO}/", "")
+    return text
+
+
+def losses(log: Path) -> list[tuple[int, float]]:
+    """(step, loss) of every logged training step in a ``lerobot-train`` log."""
+    found = LOG_LINE.findall(log.read_text(errors="replace"))
+    return [((i + 1) * LOG_FREQ, float(loss)) for i, loss in enumerate(found)]
+
+
+def main(run: Path) -> None:
+    if not (run / "report.md").is_file():
+        raise SystemExit(f"run={run}: no report.md there; expected a finished pipeline run's folder")
+    if f"--log_freq={LOG_FREQ} " not in (run / "commands.sh").read_text():
+        raise SystemExit(f"run={run}: its training commands do not log every {LOG_FREQ} steps")
+    for name in TEXT_FILES:
+        (HERE / name).write_text(rewrite((run / name).read_text(), run))
+    for sub in ("eval", "analyses"):
+        shutil.rmtree(HERE / sub, ignore_errors=True)
+    for info in sorted((run / "eval").glob("*/seed*/eval_info.json")):
+        dst = HERE / info.parent.relative_to(run)
+        dst.mkdir(parents=True)
+        for name in EVAL_FILES:
+            if (info.parent / name).is_file():
+                shutil.copy2(info.parent / name, dst / name)
+    shutil.copytree(run / "analyses", HERE / "analyses")
+    with (HERE / "training_loss.csv").open("w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(["model", "step", "loss"])
+        for log in sorted((run / "models").rglob("*.log")):
+            model = log.relative_to(run / "models").with_suffix("").as_posix()
+            for step, loss in losses(log):
+                out.writerow([model, step, loss])
+    print(f"collected {run} into {HERE}")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        raise SystemExit(__doc__)
+    main(Path(sys.argv[1]).resolve())
