@@ -53,7 +53,7 @@ def main(run: Path) -> None:
         for name in EVAL_FILES:
             if (info.parent / name).is_file():
                 shutil.copy2(info.parent / name, dst / name)
-    shutil.copytree(run / "analyses", HERE / "analyses")
+    shutil.copytree(run / "analyses", HERE / "analyses", ignore=shutil.ignore_patterns("*.stage.json"))
     with (HERE / "training_loss.csv").open("w", newline="") as f:
         out = csv.writer(f)
         out.writerow(["model", "step", "loss"])
