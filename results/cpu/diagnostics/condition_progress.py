@@ -4,7 +4,7 @@ Success is all-or-nothing, and near the floor it cannot tell the data conditions
 final LMP checkpoint of ``RUN_DIR/models/lmp/<condition>/seed<k>`` on the first ``--instances`` held-out
 suite instances of every task (instance start, goal observation, 240 steps: the ``lerobot-eval`` protocol,
 through :mod:`suite_rollout`) and measures, per rollout, the share of the start-to-goal gap closed at the
-best step (:func:`goal_progress.progress`): the scene's (environment dimensions the task changes, in units
+best step (:func:`goal_progress.task_progress`): the scene's (environment dimensions the task changes, in units
 of the **human play's** std, so every condition is measured with the same yardstick) and the arm's
 (end-effector distance to the goal's end-effector position). Random actions (uniform, seeded) and still
 actions are measured the same way as references.
@@ -21,21 +21,18 @@ from __future__ import annotations
 import argparse
 import json
 from concurrent.futures import ProcessPoolExecutor
-from functools import partial
 from pathlib import Path
 
 import numpy as np
 import torch
-from goal_checkpoint import act as policy_act
 from goal_checkpoint import load_goal_policy
-from goal_progress import progress
-from suite_rollout import rollout
+from goal_progress import policy_actor, random_actor, still_actor, task_progress
 
 from lerobot_play.datasets import features as F  # noqa: N812
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
 
-REFERENCES = ("random", "still")
+REFERENCES = {"random": random_actor, "still": still_actor}
 
 
 def human_env_std(run_dir: Path) -> np.ndarray:
@@ -44,32 +41,14 @@ def human_env_std(run_dir: Path) -> np.ndarray:
     return np.asarray(stats[F.OBS_ENV_STATE]["std"], dtype=np.float64)
 
 
-def _actor(name: str, task: str, index: int, obs: dict, policy=None):
-    if name == "random":
-        rng = np.random.default_rng(index)
-        return lambda obs: rng.uniform(F.ACTION_LOW, F.ACTION_HIGH).astype(np.float32)
-    if name == "still":
-        return lambda obs: np.zeros(F.ACTION_DIM, np.float32)
-    model, pre, post = policy
-    model.reset()
-    return lambda obs: policy_act(model, pre, post, obs)
-
-
 def measure(name: str, checkpoint: str | None, std: np.ndarray, instances: int) -> dict:
     """Per-task (scene closed, arm closed, successes) of one actor: a checkpoint or a reference."""
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    policy = load_goal_policy(Path(checkpoint)) if checkpoint else None
+    actor = policy_actor(*load_goal_policy(Path(checkpoint))) if checkpoint else REFERENCES[name]
     suite, per_task = load_suite(), {}
     for task in TASK_NAMES:
-        scene, arm, wins = [], [], 0
-        for i, inst in enumerate(suite[task][:instances]):
-            run = rollout(task, inst, partial(_actor, name, task, i, policy=policy))
-            scene_closed, arm_closed = progress(run, std)
-            arm.append(arm_closed)
-            wins += run.success_at is not None
-            if scene_closed is not None:
-                scene.append(scene_closed)
+        scene, arm, wins = task_progress(task, suite[task][:instances], actor, std)
         per_task[task] = {
             "scene_closed": float(np.mean(scene)) if scene else None,
             "arm_closed": float(np.mean(arm)),

@@ -59,6 +59,41 @@ def progress(run, std: np.ndarray) -> tuple[float | None, float]:
     return float(1.0 - gaps.min() / gap0), float(arm)
 
 
+def random_actor(task: str, seed: int, obs: dict):
+    """Uniform actions in the action box, seeded by ``seed`` (the instance index)."""
+    rng = np.random.default_rng(seed)
+    return lambda obs: rng.uniform(F.ACTION_LOW, F.ACTION_HIGH).astype(np.float32)
+
+
+def still_actor(task: str, seed: int, obs: dict):
+    """Zero actions: the arm holds still."""
+    return lambda obs: np.zeros(F.ACTION_DIM, np.float32)
+
+
+def policy_actor(policy, pre, post):
+    """The actor factory of a loaded goal policy: reset per rollout, then ``lerobot-eval``'s step."""
+
+    def make(task: str, seed: int, obs: dict):
+        policy.reset()
+        return lambda obs: policy_act(policy, pre, post, obs)
+
+    return make
+
+
+def task_progress(task: str, instances, actor, std: np.ndarray) -> tuple[list[float], list[float], int]:
+    """(scene gaps closed, arm gaps closed, successes) of ``actor`` over ``instances`` of ``task``; tasks
+    whose goal moves no environment dimension contribute no scene value."""
+    scene, arm, wins = [], [], 0
+    for i, inst in enumerate(instances):
+        run = rollout(task, inst, partial(actor, task, i))
+        scene_closed, arm_closed = progress(run, std)
+        arm.append(arm_closed)
+        wins += run.success_at is not None
+        if scene_closed is not None:
+            scene.append(scene_closed)
+    return scene, arm, wins
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("checkpoint", type=Path)
@@ -70,25 +105,16 @@ def main() -> None:
     std = _env_std(args.checkpoint).astype(np.float64)
     suite = load_suite()
 
-    def policy_actor(task, seed, obs):
-        policy.reset()
-
-        return lambda obs: policy_act(policy, pre, post, obs)
-
     def solver_actor(task, seed, obs):
         solver = make_solver(task, rng=np.random.default_rng(seed))
         solver.reset(obs)
         return solver.act
 
-    def random_actor(task, seed, obs):
-        rng = np.random.default_rng(seed)
-        return lambda obs: rng.uniform(F.ACTION_LOW, F.ACTION_HIGH).astype(np.float32)
-
     actors = {
-        "policy": policy_actor,
+        "policy": policy_actor(policy, pre, post),
         "scripted solver": solver_actor,
         "random": random_actor,
-        "still": lambda task, seed, obs: lambda obs: np.zeros(F.ACTION_DIM, np.float32),
+        "still": still_actor,
     }
     totals = {name: [] for name in actors}
     print(
@@ -99,14 +125,7 @@ def main() -> None:
     for task in TASK_NAMES:
         row = []
         for name, act in actors.items():
-            closed, reach, wins = [], [], 0
-            for i, inst in enumerate(suite[task][: args.instances]):
-                run = rollout(task, inst, partial(act, task, i))
-                scene_closed, arm_closed = progress(run, std)
-                reach.append(arm_closed)
-                wins += run.success_at is not None
-                if scene_closed is not None:
-                    closed.append(scene_closed)
+            closed, reach, wins = task_progress(task, suite[task][: args.instances], act, std)
             totals[name].append((np.mean(closed), np.mean(reach)))
             row.append(f"{np.mean(closed):+5.2f} {np.mean(reach):+5.2f} {wins}/{len(reach)}".rjust(18))
         print(f"{task:20s} " + " ".join(row), flush=True)
