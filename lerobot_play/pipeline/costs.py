@@ -95,7 +95,10 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
                 "policy.rnn_hidden_size", _policy_int(cfg.play_bc.overrides, "rnn_hidden_size", default)
             )
         )
-        step = train_step_s("play_bc", hidden, cfg.play_bc.batch_size, cfg.device)
+        layers = int(
+            flags.get("policy.rnn_num_layers", _policy_int(cfg.play_bc.overrides, "rnn_num_layers", 2))
+        )
+        step = train_step_s("play_bc", hidden, cfg.play_bc.batch_size, cfg.device) * layers / 2
         return CLI_STARTUP_S + cfg.play_bc.steps * step * _skip_factor(
             cfg.play_bc.config_path, cfg.play_bc.overrides
         )

@@ -167,6 +167,7 @@ class Runner:
                 ready = (
                     [s for s in pending if all(d in self.finished for d in s.deps)] if error is None else []
                 )
+                ready.sort(key=lambda s: -self.priority[s.name])  # longest remaining chain first
                 for stage in ready[: self.cfg.jobs - len(running)]:
                     pending.remove(stage)
                     running[pool.submit(self._execute, stage, decisions[stage.name])] = stage

@@ -1,0 +1,49 @@
+"""The runner starts the ready stage with the longest chain ahead of it first; estimates count Play-BC layers."""
+
+from dataclasses import replace
+from pathlib import Path
+
+from lerobot_play.pipeline.costs import CLI_STARTUP_S, estimate_s
+from lerobot_play.pipeline.runner import Runner
+from lerobot_play.pipeline.stages import build_stages
+from lerobot_play.scripts.pipeline import parse
+
+CPU = Path(__file__).resolve().parents[2] / "configs" / "pipeline" / "cpu.json"
+
+
+def _sweep_config(out: Path, jobs: int):
+    cfg = parse([f"--config_path={CPU}", f"--output_dir={out}", "--play_bc.capacities=[1x256]"])
+    return replace(cfg, jobs=jobs)
+
+
+def _run_order(cfg, out: Path) -> list[str]:
+    stages, conditions = build_stages(cfg, out)
+    runner = Runner(cfg, out, stages, conditions, say=lambda *_: None)
+    order: list[str] = []
+
+    def execute(stage, decision):  # stands in for the stage's process; the scheduling is the real one
+        order.append(stage.name)
+        return 0.0
+
+    runner._execute = execute
+    runner.run()
+    assert sorted(order) == sorted(s.name for s in stages)
+    return order
+
+
+def test_longest_chain_starts_first(tmp_path):
+    order = _run_order(_sweep_config(tmp_path, jobs=1), tmp_path)
+    position = {name: i for i, name in enumerate(order)}
+    # both Play-BC trainings (each ahead of a clone, a merge and 3 LMP models) go before the human-only
+    # LMPs, which are listed earlier in the stage graph but have the shortest chains
+    assert position["train_play_bc"] == 1 and position["train_play_bc_1x256"] == 2
+    assert position["train_play_bc_1x256"] < min(p for n, p in position.items() if n.startswith("train_lmp"))
+
+
+def test_play_bc_estimate_scales_with_layers(tmp_path):
+    cfg = _sweep_config(tmp_path, jobs=2)
+    stages = {s.name: s for s in build_stages(cfg, tmp_path)[0]}
+    two, one = (
+        estimate_s("train_play_bc", cfg, stages[n].command) for n in ("train_play_bc", "train_play_bc_1x256")
+    )
+    assert abs((one - CLI_STARTUP_S) * 2 - (two - CLI_STARTUP_S)) < 1e-6
