@@ -3,9 +3,12 @@
 Measures, in one run, on one core (the process is pinned to one CPU):
 
 1. ``record``: ``record_play`` into a fresh dataset (operator + env + writer + per-episode atomic commit);
-2. ``baseline``: the same operator and env steps with the same seed, writing nothing;
+2. ``baseline``: the same operator and env steps with the same seed, writing nothing; and (1) again with
+   LeRobot's own per-row column encoding (``writer.ARROW_COLUMNS = False``), the before of the Arrow columns;
 3. the per-episode writer costs on synthetic 1800-frame episodes: stock ``save_episode`` (with LeRobot's
-   per-frame ``embed_images`` pass) vs ours, and the crash-safety commit (close shards + snapshot + swap).
+   per-frame ``embed_images`` pass) vs ours without that pass, without and with the Arrow columns
+   (:mod:`lerobot_play.datasets.arrow_columns`), and the whole crash-safe commit (save, close shards,
+   snapshot, swap).
 
 Prints frames/s for each, the ratio record/baseline, and as its LAST line
 ``realtime_factor=<simulated seconds per wall second>`` of the recording (1).
@@ -25,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from lerobot_play.datasets import features as F
+from lerobot_play.datasets import writer as writer_module
 from lerobot_play.datasets.human_play import make_play_env, record_play, stream_seed
 from lerobot_play.datasets.writer import PlayDatasetWriter, _sealed_save, play_features
 from lerobot_play.operators.play_operator import PlayOperator
@@ -87,8 +91,14 @@ def bench_writer_paths(tmp: Path, episodes: int = 3) -> dict[str, float]:
     rng = np.random.default_rng(0)
     out: dict[str, float] = {}
     ds = LeRobotDataset.create("local/s", F.FPS, play_features(), root=tmp / "stock", use_videos=False)
-    for name, sealed in (("stock_save_episode_s", False), ("save_episode_no_embed_s", True)):
+    variants = (
+        ("stock_save_episode_s", False, False),
+        ("save_episode_no_embed_s", True, False),
+        ("save_episode_no_embed_arrow_s", True, True),
+    )
+    for name, sealed, arrow in variants:
         times = []
+        writer_module.ARROW_COLUMNS = arrow
         for _ in range(episodes):
             _fill(ds, rng, writer_api=False)
             t = time.perf_counter()
@@ -99,6 +109,7 @@ def bench_writer_paths(tmp: Path, episodes: int = 3) -> dict[str, float]:
                 ds.save_episode()
             times.append(time.perf_counter() - t)
         out[name] = float(np.median(times))
+    writer_module.ARROW_COLUMNS = True
     ds.finalize()
     times = []
     with PlayDatasetWriter(tmp / "ours", producer="bench") as writer:
@@ -127,6 +138,11 @@ def main() -> None:
     try:
         paths = bench_writer_paths(tmp)
         base_wall, base_cpu = bench_baseline(frames, args.seed)
+        writer_module.ARROW_COLUMNS = False
+        old_wall, _, old_frames = bench_record(
+            tmp / "play_stock_columns", frames, int(args.episode_seconds * F.FPS), args.seed
+        )
+        writer_module.ARROW_COLUMNS = True
         rec_wall, rec_cpu, rec_frames = bench_record(
             tmp / "play", frames, int(args.episode_seconds * F.FPS), args.seed
         )
@@ -141,11 +157,19 @@ def main() -> None:
         print(f"writer per {SYNTHETIC_FRAMES}-frame episode: {name}={value:.3f}")
     print(f"embed_images_speedup={paths['stock_save_episode_s'] / paths['save_episode_no_embed_s']:.1f}")
     print(
+        f"arrow_columns_speedup={paths['save_episode_no_embed_s'] / paths['save_episode_no_embed_arrow_s']:.2f}"
+    )
+    print(
         f"baseline (operator + env, no writing): {frames / base_wall:.0f} frames/s wall, {frames / base_cpu:.0f} /s cpu"
     )
     print(
         f"record (operator + env + writer):      {rec_frames / rec_wall:.0f} frames/s wall, {rec_frames / rec_cpu:.0f} /s cpu"
     )
+    print(
+        f"record, LeRobot's column encoding:     {old_frames / old_wall:.0f} frames/s wall"
+        f" (record_vs_baseline_throughput={(old_frames / old_wall) / (frames / base_wall):.3f})"
+    )
+    print(f"arrow_columns_record_speedup={(rec_frames / rec_wall) / (old_frames / old_wall):.3f}")
     print(f"record_vs_baseline_throughput={(rec_frames / rec_wall) / (frames / base_wall):.3f}")
     print(f"realtime_factor_cpu={rec_frames / F.FPS / rec_cpu:.1f}")
     print(f"realtime_factor={rec_frames / F.FPS / rec_wall:.1f}")

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from lerobot_play.datasets import features as F
+from lerobot_play.datasets.arrow_columns import arrow_columns
 from lerobot_play.datasets.atomic_dir import recover_interrupted_swap, snapshot_tree, swap_into_place
 
 logger = logging.getLogger(__name__)
@@ -58,6 +59,8 @@ _PUBLISHED_PARTS = ("meta", "data", "videos")
 _IMMUTABLE_PREFIXES = ("data", "videos", "meta/episodes")
 _TINY_FILE_SIZE_MB = 1e-9  # below any real shard: forces one new file per episode while saving
 _embed_lock = threading.Lock()
+ARROW_COLUMNS = True
+"""Build each episode's table from Arrow columns (:func:`_sealed_save`); False: LeRobot's own path."""
 
 
 def play_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)) -> dict:
@@ -77,6 +80,9 @@ def _sealed_save(dataset) -> Iterator[None]:
     - ``meta.get_task_index`` (a pandas lookup that ``save_episode`` makes once per *frame*, ~0.1 ms each)
       remembers the indices it found during the call: the task table does not change between those
       lookups (new tasks are registered before them), so the answers are the same.
+    - The episode's plain columns reach ``datasets.Dataset.from_dict`` as Arrow arrays, which skips its
+      per-row Python encoding and builds the same table (:mod:`lerobot_play.datasets.arrow_columns`);
+      off when :data:`ARROW_COLUMNS` is False.
     """
     from lerobot.datasets import dataset_writer
     from lerobot.datasets.io_utils import write_info
@@ -91,7 +97,8 @@ def _sealed_save(dataset) -> Iterator[None]:
         info.data_files_size_in_mb = info.video_files_size_in_mb = _TINY_FILE_SIZE_MB
         dataset.meta.get_task_index = _remembering(dataset.meta.get_task_index)  # instance attribute
         try:
-            yield
+            with arrow_columns(dataset_writer) if ARROW_COLUMNS else contextlib.nullcontext():
+                yield
         finally:
             del dataset.meta.get_task_index  # back to the class's method
             dataset_writer.embed_images = original_embed

@@ -5,11 +5,16 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import datasets
 import numpy as np
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
+from lerobot.datasets import dataset_writer
 
 from lerobot_play.datasets import features as F
+from lerobot_play.datasets import writer as writer_module
+from lerobot_play.datasets.arrow_columns import to_arrow
 from lerobot_play.datasets.writer import PlayDatasetWriter
 
 
@@ -40,11 +45,7 @@ def _episodes(rng: np.random.Generator) -> list[list[tuple]]:
     return out
 
 
-def test_buffered_path_is_bit_identical_to_per_frame_path(tmp_path):
-    episodes = _episodes(np.random.default_rng(0))
-    fast, slow = tmp_path / "fast", tmp_path / "slow"
-    _record(fast, True, episodes)
-    _record(slow, False, episodes)
+def _assert_same_files(fast: Path, slow: Path) -> None:
     files = sorted(p.relative_to(slow) for p in slow.rglob("*") if p.is_file())
     assert files == sorted(p.relative_to(fast) for p in fast.rglob("*") if p.is_file())
     for rel in files:
@@ -54,6 +55,36 @@ def test_buffered_path_is_bit_identical_to_per_frame_path(tmp_path):
             assert pq.read_table(fast / rel).equals(pq.read_table(slow / rel)), rel
         else:
             assert (fast / rel).read_bytes() == (slow / rel).read_bytes(), rel
+
+
+def test_buffered_path_is_bit_identical_to_per_frame_path(tmp_path):
+    episodes = _episodes(np.random.default_rng(0))
+    fast, slow = tmp_path / "fast", tmp_path / "slow"
+    _record(fast, True, episodes)
+    _record(slow, False, episodes)
+    _assert_same_files(fast, slow)
+
+
+@pytest.mark.parametrize("buffered", [True, False])
+def test_arrow_columns_write_the_bits_of_lerobots_own_encoding(tmp_path, monkeypatch, buffered):
+    episodes = _episodes(np.random.default_rng(1))
+    fast, slow = tmp_path / "arrow", tmp_path / "stock"
+    _record(fast, buffered, episodes)
+    monkeypatch.setattr(writer_module, "ARROW_COLUMNS", False)
+    _record(slow, buffered, episodes)
+    _assert_same_files(fast, slow)
+    assert dataset_writer.datasets is datasets  # the module is restored after every save
+
+
+def test_arrow_conversion_takes_plain_columns_only():
+    value, vector = datasets.Value("float32"), datasets.List(datasets.Value("float32"), length=3)
+    assert to_arrow(np.zeros(4), value).type == pa.float64()  # cast to float32 by datasets itself
+    assert to_arrow(np.zeros((4, 3), np.float32), vector).type == pa.list_(pa.float32(), 3)
+    assert to_arrow(np.array(["a", "b"]), datasets.Value("string")).to_pylist() == ["a", "b"]
+    assert to_arrow(np.zeros((4, 2)), vector) is None  # wrong length: left to datasets' own checks
+    assert to_arrow(np.zeros((4, 3)), value) is None
+    assert to_arrow([{"a": 1}], datasets.Value("int64")) is None
+    assert to_arrow(np.zeros((2, 4, 4, 3), np.uint8), datasets.Image()) is None
 
 
 @pytest.mark.filterwarnings("ignore:overflow encountered in cast")
