@@ -2,7 +2,8 @@
 
 The numbers are the stage times of the `cpu` pipeline's session-11 run (2026-12-21) on a 2-core AMD EPYC
 with AVX-512 (Zen 4), two jobs at once, one torch thread each (see ``docs/pipeline.md``). Other CPUs differ:
-the AVX2 EPYC of sessions 1-7 was about 3.5x slower per training step. The runner uses them for the plan
+where the configs' ``bfloat16`` falls back to float32 (no AVX-512 BF16/AMX) training steps cost
+:data:`FLOAT32_FALLBACK_FACTOR` times more (measured on a Zen 3 EPYC in session 12). The runner uses them for the plan
 (``--dry_run=true``) and the first ETA, then rescales the ETA by the measured/estimated ratio of the stages
 done so far.
 """
@@ -52,6 +53,12 @@ GPU_TRAIN_STEP_S = {
 INPUT_SKIP_FACTOR = 1.4
 """Step cost with ``input_skip_size`` over without: GCBC 2 x 128 + a 256-unit skip, 0.31-0.37 vs 0.23-0.24 s
 (two jobs on the 2-core EPYC box, docs/results/decoder_input_skip.md)."""
+FLOAT32_FALLBACK_FACTOR = {"play_bc": 1.8, "lmp": 1.5}
+"""Step cost where a ``bfloat16`` config trains in float32 instead (a CPU without AVX-512 BF16/AMX, see
+:mod:`lerobot_play.policies.common.precision`) over the table's bf16 cost: measured in session 12 on a
+2-core AMD EPYC Zen 3 (AVX2), two jobs at once, one torch thread each: Play-BC 2x256 0.50 s/step (Zen 4,
+bf16: 0.28), 1x256 0.25 s/step, LMP 2x128 0.24 s/step (Zen 4: 0.16-0.18). It folds the CPU generation in
+with the precision: a measured ratio of two machines, not a model of either."""
 FRAMES_PER_HOUR = 30 * 3600
 
 
@@ -63,13 +70,34 @@ def _policy_int(overrides: list[str], key: str, default: int) -> int:
     return default
 
 
+def _policy_file_value(config_path: str, key: str, default):
+    """``policy.<key>`` of a ``lerobot-train`` override file, ``default`` when unreadable or absent."""
+    try:
+        return json.loads(Path(config_path).read_text()).get("policy", {}).get(key, default)
+    except (OSError, ValueError, AttributeError):
+        return default
+
+
 def _skip_factor(config_path: str, overrides: list[str]) -> float:
     """:data:`INPUT_SKIP_FACTOR` when the train config (or an override) sets ``input_skip_size`` > 0, else 1."""
     try:
-        size = int(json.loads(Path(config_path).read_text()).get("policy", {}).get("input_skip_size", 0))
-    except (OSError, ValueError):
+        size = int(_policy_file_value(config_path, "input_skip_size", 0))
+    except (TypeError, ValueError):
         size = 0
     return INPUT_SKIP_FACTOR if _policy_int(overrides, "input_skip_size", size) > 0 else 1.0
+
+
+def _precision_factor(policy: str, config_path: str, overrides: list[str], device: str) -> float:
+    """:data:`FLOAT32_FALLBACK_FACTOR` when the stage's ``policy.dtype`` falls back to float32 on this CPU."""
+    dtype = str(_policy_file_value(config_path, "dtype", "float32"))
+    for flag in overrides:
+        if flag.startswith("--policy.dtype="):
+            dtype = flag.split("=", 1)[1]
+    if device != "cpu" or dtype == "float32":
+        return 1.0
+    from lerobot_play.policies.common.precision import autocast_supported
+
+    return 1.0 if autocast_supported("cpu", dtype) else FLOAT32_FALLBACK_FACTOR[policy]
 
 
 def train_step_s(policy: str, hidden: int, batch_size: int, device: str = "cpu") -> float:
@@ -99,14 +127,20 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
             flags.get("policy.rnn_num_layers", _policy_int(cfg.play_bc.overrides, "rnn_num_layers", 2))
         )
         step = train_step_s("play_bc", hidden, cfg.play_bc.batch_size, cfg.device) * layers / 2
-        return CLI_STARTUP_S + cfg.play_bc.steps * step * _skip_factor(
-            cfg.play_bc.config_path, cfg.play_bc.overrides
+        p = cfg.play_bc
+        factor = _skip_factor(p.config_path, p.overrides) * _precision_factor(
+            "play_bc", p.config_path, p.overrides, cfg.device
         )
+        return CLI_STARTUP_S + p.steps * step * factor
     if group == "train_lmp":
         default = 2048 if "paper" in cfg.lmp.config_path else 256
         hidden = _policy_int(cfg.lmp.overrides, "decoder_hidden_size", default)
         step = train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
-        return CLI_STARTUP_S + cfg.lmp.steps * step * _skip_factor(cfg.lmp.config_path, cfg.lmp.overrides)
+        p = cfg.lmp
+        factor = _skip_factor(p.config_path, p.overrides) * _precision_factor(
+            "lmp", p.config_path, p.overrides, cfg.device
+        )
+        return CLI_STARTUP_S + p.steps * step * factor
     if group == "eval":
         from lerobot_play.envs.playroom.tasks import TASK_NAMES
 

@@ -1,14 +1,19 @@
-"""The runner starts the ready stage with the longest chain ahead of it first; estimates count Play-BC layers."""
+"""The runner starts the ready stage with the longest chain ahead of it first; estimates count Play-BC layers
+and the float32 fallback of bfloat16 configs."""
 
 from dataclasses import replace
 from pathlib import Path
 
-from lerobot_play.pipeline.costs import CLI_STARTUP_S, estimate_s
+import pytest
+
+from lerobot_play.pipeline.costs import CLI_STARTUP_S, FLOAT32_FALLBACK_FACTOR, estimate_s
 from lerobot_play.pipeline.runner import Runner
 from lerobot_play.pipeline.stages import build_stages
+from lerobot_play.policies.common import precision
 from lerobot_play.scripts.pipeline import parse
 
 CPU = Path(__file__).resolve().parents[2] / "configs" / "pipeline" / "cpu.json"
+TRAIN_STAGES = (("train_play_bc", "train_play_bc"), ("train_lmp", "train_lmp_human_seed0"))
 
 
 def _sweep_config(out: Path, jobs: int):
@@ -47,3 +52,21 @@ def test_play_bc_estimate_scales_with_layers(tmp_path):
         estimate_s("train_play_bc", cfg, stages[n].command) for n in ("train_play_bc", "train_play_bc_1x256")
     )
     assert abs((one - CLI_STARTUP_S) * 2 - (two - CLI_STARTUP_S)) < 1e-6
+
+
+@pytest.mark.parametrize("supported", [True, False])
+def test_training_estimates_count_the_float32_fallback(tmp_path, monkeypatch, supported):
+    cfg = _sweep_config(tmp_path, jobs=2)  # both train configs ask for bfloat16
+    stages = {s.name: s for s in build_stages(cfg, tmp_path)[0]}
+    monkeypatch.setattr(precision, "autocast_supported", lambda device, dtype: True)
+    bf16 = {g: estimate_s(g, cfg, stages[n].command) for g, n in TRAIN_STAGES}
+    monkeypatch.setattr(precision, "autocast_supported", lambda device, dtype: supported)
+    now = {g: estimate_s(g, cfg, stages[n].command) for g, n in TRAIN_STAGES}
+    for group, policy in (("train_play_bc", "play_bc"), ("train_lmp", "lmp")):
+        factor = 1.0 if supported else FLOAT32_FALLBACK_FACTOR[policy]
+        assert now[group] - CLI_STARTUP_S == pytest.approx((bf16[group] - CLI_STARTUP_S) * factor)
+    # a float32 config never pays the factor, whatever the machine
+    f32 = replace(cfg, lmp=replace(cfg.lmp, overrides=[*cfg.lmp.overrides, "--policy.dtype=float32"]))
+    assert estimate_s("train_lmp", f32, stages["train_lmp_human_seed0"].command) == pytest.approx(
+        bf16["train_lmp"]
+    )
