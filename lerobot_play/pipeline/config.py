@@ -230,6 +230,9 @@ class PipelineConfig:
         torch_threads: ``OMP_NUM_THREADS`` of every stage process (1 is fastest for small models here).
         dry_run: print the plan (stages, commands, time estimates) and exit.
         force: stage names to re-run even when complete (their dependents re-run too).
+        only: stage-name globs (e.g. ``["*_20s*"]``): run only the matching stages and the ones they need.
+            The analyses and the report then cover the conditions whose every LMP seed is in the selection
+            (none: no analyses). Empty: every stage.
     """
 
     name: str = "demo"
@@ -246,6 +249,7 @@ class PipelineConfig:
     torch_threads: int = 1
     dry_run: bool = False
     force: list[str] = field(default_factory=list)
+    only: list[str] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         if not self.output_dir:

@@ -90,12 +90,12 @@ def _paper_lines(success: dict, coverage: list[dict]) -> list[str]:
     for c in success["conditions"]:
         if not c["variant"]:
             by_added.setdefault(c["added"], []).append(c)
-    human = by_added[None][0]
+    human = by_added.get(None, [None])[0]
+    ours = f"{human['mean']:.1f} +- {human['std']:.1f} %" if human else "not in this run (`--only`)"
     lines = [
         "| | paper (32 min human, 10 h cloned, 2x2048 Play-BC, paper-size LMP) | this run |",
         "|---|---|---|",
-        f"| human only | {paper['human_only']} +- {paper['human_only_std']} % | {human['mean']:.1f} +- "
-        f"{human['std']:.1f} % |",
+        f"| human only | {paper['human_only']} +- {paper['human_only_std']} % | {ours} |",
     ]
     for c in by_added.get("cloned", []):
         lines.append(
@@ -142,6 +142,11 @@ def write_report(runner: Runner, output: Path) -> None:
     coverage = json.loads((out / "analyses" / "coverage.json").read_text())
     hw = hardware()
     lines = [f"# lerobot-play pipeline report: `{cfg.name}`", "", cfg.description, ""]
+    if cfg.only:
+        lines += [
+            f"Only the stages matching `--only={cfg.only}` (and those they need) ran for this report.",
+            "",
+        ]
     lines += ["## Config", "", "```json", json.dumps(_config_json(out), indent=1), "```", ""]
     lines += ["## Hardware", ""] + [f"- {k}: {v}" for k, v in hw.items()] + [""]
     lines += ["## Data", "", "| dataset | source | episodes | frames | minutes |", "|---|---|---:|---:|---:|"]
@@ -159,7 +164,8 @@ def write_report(runner: Runner, output: Path) -> None:
         "",
     ]
     lines += ["## 18-task success (read from the eval JSON files)", ""] + _success_tables(success)
-    lines += ["", f"![success vs hours](analyses/{success['figure']})", ""]
+    if success["figure"]:
+        lines += ["", f"![success vs hours](analyses/{success['figure']})", ""]
     lines += ["## Paper vs this run", ""] + _paper_lines(success, coverage) + [""]
     lines += ["## Coverage", "", format_table(coverage), "![coverage](analyses/coverage.png)", ""]
     lines += ["## Capacity / episode length", ""] + _variant_lines(success, coverage) + [""]

@@ -64,8 +64,8 @@ def condition_result(cond: Condition, seeds: list[int], out: Path) -> dict:
 
 
 def _curve(results: list[dict], added: str) -> tuple[list[float], list[float], list[float]]:
-    base = next(r for r in results if r["added"] is None)
-    picked = [base] + sorted(
+    base = [r for r in results if r["added"] is None]  # none when ``--only`` left human play out
+    picked = base[:1] + sorted(
         (r for r in results if r["added"] == added and not r["variant"]), key=lambda r: r["hours"]
     )
     return [r["hours"] for r in picked], [r["mean"] for r in picked], [r["std"] for r in picked]
@@ -80,9 +80,12 @@ def write_analyses(conditions: list[Condition], cfg: PipelineConfig, out: Path, 
     series = [Series("human + cloned", *_curve(results, "cloned"))]
     if any(r["added"] == "random" for r in results):
         series.append(Series("human + random", *_curve(results, "random")))
+    series = [line for line in series if line.x]  # ``--only`` may leave a curve without points
     png = output.with_name("success_vs_hours.png")
     title = f"18-task success vs hours of play added ({len(cfg.lmp.seeds)} seed(s), error bars: std)"
-    line_chart(series, png, title, "hours added", "success %", ymax=100)
-    data = {"conditions": results, "seeds": cfg.lmp.seeds, "figure": png.name, "paper": PAPER}
+    if series:
+        line_chart(series, png, title, "hours added", "success %", ymax=100)
+    figure = png.name if series else None
+    data = {"conditions": results, "seeds": cfg.lmp.seeds, "figure": figure, "paper": PAPER}
     output.write_text(json.dumps(data, indent=1))
     return data

@@ -15,6 +15,7 @@ Results folder layout (``OUT`` = ``--output_dir``)::
 
 from __future__ import annotations
 
+import fnmatch
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -246,6 +247,43 @@ class _Builder:
                 )
             )
 
+    def select(self, only: list[str]) -> None:
+        """Keep the stages matching a glob of ``only`` and the stages they need, and the conditions whose
+        every seed's eval is kept.
+
+        Raises:
+            ValueError: when no stage matches.
+        """
+        chosen = {name for name in self.stages if any(fnmatch.fnmatchcase(name, g) for g in only)}
+        if not chosen:
+            raise ValueError(f"only: {only} matches no stage; stages are {list(self.stages)}")
+        todo = list(chosen)
+        while todo:
+            for dep in self.stages[todo.pop()].deps:
+                if dep not in chosen:
+                    chosen.add(dep)
+                    todo.append(dep)
+        self.stages = {name: stage for name, stage in self.stages.items() if name in chosen}
+        seeds = self.cfg.lmp.seeds
+        self.conditions = [
+            c for c in self.conditions if all(f"eval_report_{c.slug}_seed{k}" in chosen for k in seeds)
+        ]
+
+    def summaries(self) -> None:
+        """The coverage, analyses and report stages over the generated play and the evals in the graph."""
+        out, analyses = self.out, self.out / "analyses"
+        evals = [s.name for s in self.stages.values() if s.group == "eval_report"]
+        gens = [s.name for s in self.stages.values() if s.group in ("cloned", "random")]
+        coverage_cmd = [str(BIN / "lerobot-play"), "coverage", str(self.stages["record"].output)]
+        coverage_cmd += [str(self.stages[g].output / "dataset") for g in gens]
+        coverage_cmd.append(f"--output={analyses / 'coverage.png'}")
+        deps = ["record", *gens]
+        self.add(Stage("coverage", "coverage", analyses / "coverage.json", deps, coverage_cmd, "analyses"))
+        analyses_cmd = [str(BIN / "lerobot-play"), "pipeline", f"--output_dir={out}", "(analyses stage)"]
+        self.add(Stage("analyses", "analyses", analyses / "success.json", evals, analyses_cmd, "analyses"))
+        report_cmd = [str(BIN / "lerobot-play"), "pipeline", f"--output_dir={out}", "(report stage)"]
+        self.add(Stage("report", "report", out / "report.md", ["analyses", "coverage"], report_cmd, "report"))
+
 
 def build_stages(cfg: PipelineConfig, out: Path) -> tuple[list[Stage], list[Condition]]:
     """Every stage of ``cfg`` in a valid run order, with fingerprints, and the LMP training conditions.
@@ -274,20 +312,10 @@ def build_stages(cfg: PipelineConfig, out: Path) -> tuple[list[Stage], list[Cond
     for seconds in p.extra_episode_seconds:
         gen = b.generate("cloned", largest, seconds, main_pbc, "")
         b.lmp_and_eval(b.condition(gen, "cloned", largest, f"episode {seconds:g}s"))
-    analyses = out / "analyses"
-    evals = [s.name for s in b.stages.values() if s.group == "eval_report"]
-    gens = [s.name for s in b.stages.values() if s.group in ("cloned", "random")]
-    coverage_cmd = [str(BIN / "lerobot-play"), "coverage", str(b.stages["record"].output)]
-    coverage_cmd += [str(b.stages[g].output / "dataset") for g in gens] + [
-        f"--output={analyses / 'coverage.png'}"
-    ]
-    b.add(
-        Stage("coverage", "coverage", analyses / "coverage.json", ["record", *gens], coverage_cmd, "analyses")
-    )
-    analyses_cmd = [str(BIN / "lerobot-play"), "pipeline", f"--output_dir={out}", "(analyses stage)"]
-    b.add(Stage("analyses", "analyses", analyses / "success.json", evals, analyses_cmd, "analyses"))
-    report_cmd = [str(BIN / "lerobot-play"), "pipeline", f"--output_dir={out}", "(report stage)"]
-    b.add(Stage("report", "report", out / "report.md", ["analyses", "coverage"], report_cmd, "report"))
+    if cfg.only:
+        b.select(cfg.only)
+    if b.conditions:
+        b.summaries()
     stages = list(b.stages.values())
     _fingerprint_all(stages, out)
     return stages, b.conditions

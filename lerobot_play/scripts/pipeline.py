@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 import draccus
+import yaml
 
 CONFIG_PATH_FLAG = "--config_path="
 COMMANDS_FILE = "commands.sh"
@@ -40,6 +41,10 @@ def parse(argv: list[str]):
         return draccus.parse(config_class=PipelineConfig, config_path=config_path, args=rest)
     except draccus.utils.ParsingError as err:
         raise ValueError(str(err.__cause__ or err)) from err
+    except yaml.YAMLError as err:  # a list flag's value is YAML: '*' starts an alias unless quoted
+        raise ValueError(
+            f"{err}\nA list flag's value is parsed as YAML; quote globs, e.g. --only='[\"*_20s*\"]'"
+        ) from err
 
 
 def run(cfg, say=print):

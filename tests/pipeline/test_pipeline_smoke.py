@@ -2,6 +2,7 @@
 
 import json
 import re
+import shutil
 import time
 
 import numpy as np
@@ -185,3 +186,23 @@ def test_second_run_skips_every_stage(finished):
     assert set(again.decisions.values()) == {Decision.SKIP}
     assert time.monotonic() - t0 < RESUME_BUDGET_S
     assert (out / "report.md").read_text() == before
+
+
+def test_only_reports_the_selected_conditions(finished, tmp_path):
+    """A copy of the finished run, re-run with --only: the selected stages are reused, human play's LMP is
+    not in the analyses, and the report says so."""
+    out = tmp_path / "results"
+    shutil.copytree(finished[0], out)
+    cfg = tiny_config(out)
+    cfg.only = ["*cloned*"]
+    again = run(cfg, say=lambda _line: None)
+    assert "train_lmp_human_seed0" not in again.decisions
+    assert again.decisions["train_lmp_human_cloned_0.004h_4.8s_seed0"] is Decision.SKIP
+    assert again.decisions["analyses"] is Decision.RUN  # over other evals than the full run's
+    success = json.loads((out / "analyses" / "success.json").read_text())
+    assert [c["name"] for c in success["conditions"]] == ["human+cloned 0.004h"]
+    report = (out / "report.md").read_text()
+    assert "| human only | 65.6 +- 1.2 % | not in this run (`--only`) |" in report
+    assert "--only=['*cloned*']" in report
+    table = report[report.index("## 18-task success") : report.index("## Paper vs this run")]
+    assert "| human+cloned 0.004h |" in table and not re.search(r"^\| human \|", table, re.M)

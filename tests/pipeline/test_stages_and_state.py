@@ -188,3 +188,29 @@ def test_bad_config_values_name_the_field(make, message):
 def test_parse_errors_name_the_field():
     with pytest.raises(ValueError, match="play.hours"):
         parse(["--play.hours=[0.5,0.5]"])
+
+
+def test_only_keeps_the_matching_stages_and_what_they_need(tmp_path):
+    cfg = parse([f"--config_path={CONFIGS / 'cpu.json'}", f"--output_dir={tmp_path}"])
+    full = _fingerprints(cfg, tmp_path)
+    cfg.only = ["*cloned_2h_60s*", "*random_0.5h*"]
+    stages, conditions = build_stages(cfg, tmp_path)
+    names = [s.name for s in stages]
+    assert [c.name for c in conditions] == ["human+cloned 2h", "human+random 0.5h"]
+    assert {"record", "train_play_bc", "cloned_2h_60s", "random_0.5h_60s"} <= set(names)
+    assert not [n for n in names if "human_seed" in n or "cloned_0.5h" in n or "random_2h" in n]
+    assert names[-3:] == ["coverage", "analyses", "report"]
+    for stage in stages[:-3]:  # the same stages as in the full graph: a later full run skips them
+        assert full[stage.name] == stage.fingerprint
+    cfg.only = ["train_lmp_human_seed0"]  # one seed of a condition: it runs, the analyses need them all
+    stages, conditions = build_stages(cfg, tmp_path)
+    assert [s.name for s in stages] == ["record", "train_lmp_human_seed0"] and conditions == []
+    cfg.only = ["nothing*"]
+    with pytest.raises(ValueError, match=r"only: \['nothing\*'\] matches no stage"):
+        build_stages(cfg, tmp_path)
+
+
+def test_only_globs_must_be_quoted_and_say_so():
+    with pytest.raises(ValueError, match="quote globs"):
+        parse(["--only=[*_20s*]"])
+    assert parse(['--only=["*_20s*"]']).only == ["*_20s*"]
