@@ -5,7 +5,8 @@ Absolute paths are rewritten: the run's folder to ``$OUT``, the repository to ``
 they would be typed from the repository root). The per-model training losses come from the
 ``lerobot-train`` logs (every ``log_freq`` steps; the Gaussian head's NLL can be negative).
 
-Usage, from the repository root: ``.venv/bin/python results/cpu/collect.py RUN_DIR``
+Usage, from the repository root: ``.venv/bin/python results/cpu/collect.py RUN_DIR [INTO]`` (INTO: this folder
+unless given, e.g. a sub-folder for a sweep run).
 """
 
 from __future__ import annotations
@@ -33,38 +34,47 @@ def rewrite(text: str, run: Path) -> str:
 
 
 def losses(log: Path) -> list[tuple[int, float]]:
-    """(step, loss) of every logged training step in a ``lerobot-train`` log."""
-    found = LOG_LINE.findall(log.read_text(errors="replace"))
+    """(step, loss) of every logged training step in a ``lerobot-train`` log.
+
+    The pipeline appends each attempt to the stage's log after a ``$ <command>`` line: the losses are the
+    last attempt that started from scratch (not ``--resume=true``) and the resumed attempts after it.
+    """
+    found: list[str] = []
+    for attempt in re.split(r"^\$ ", log.read_text(errors="replace"), flags=re.M):
+        if attempt and "--resume=true" not in attempt.splitlines()[0]:
+            found = []
+        found += LOG_LINE.findall(attempt)
     return [((i + 1) * LOG_FREQ, float(loss)) for i, loss in enumerate(found)]
 
 
-def main(run: Path) -> None:
+def main(run: Path, into: Path = HERE) -> None:
     if not (run / "report.md").is_file():
         raise SystemExit(f"run={run}: no report.md there; expected a finished pipeline run's folder")
     if f"--log_freq={LOG_FREQ} " not in (run / "commands.sh").read_text():
         raise SystemExit(f"run={run}: its training commands do not log every {LOG_FREQ} steps")
+    into.mkdir(parents=True, exist_ok=True)
     for name in TEXT_FILES:
-        (HERE / name).write_text(rewrite((run / name).read_text(), run))
+        (into / name).write_text(rewrite((run / name).read_text(), run))
     for sub in ("eval", "analyses"):
-        shutil.rmtree(HERE / sub, ignore_errors=True)
+        shutil.rmtree(into / sub, ignore_errors=True)
     for info in sorted((run / "eval").glob("*/seed*/eval_info.json")):
-        dst = HERE / info.parent.relative_to(run)
+        dst = into / info.parent.relative_to(run)
         dst.mkdir(parents=True)
         for name in EVAL_FILES:
             if (info.parent / name).is_file():
                 shutil.copy2(info.parent / name, dst / name)
-    shutil.copytree(run / "analyses", HERE / "analyses", ignore=shutil.ignore_patterns("*.stage.json"))
-    with (HERE / "training_loss.csv").open("w", newline="") as f:
+    shutil.copytree(run / "analyses", into / "analyses", ignore=shutil.ignore_patterns("*.stage.json"))
+    with (into / "training_loss.csv").open("w", newline="") as f:
         out = csv.writer(f)
         out.writerow(["model", "step", "loss"])
         for log in sorted((run / "models").rglob("*.log")):
             model = log.relative_to(run / "models").with_suffix("").as_posix()
             for step, loss in losses(log):
                 out.writerow([model, step, loss])
-    print(f"collected {run} into {HERE}")
+    print(f"collected {run} into {into}")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         raise SystemExit(__doc__)
-    main(Path(sys.argv[1]).resolve())
+    main(Path(sys.argv[1]).resolve(), Path(sys.argv[2]).resolve() if len(sys.argv) == 3 else HERE)
