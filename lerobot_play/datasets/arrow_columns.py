@@ -23,7 +23,15 @@ import pyarrow as pa
 
 
 def to_arrow(column, feature) -> pa.Array | None:
-    """``column`` (one value per frame) as an Arrow array, or None when it is not a plain column."""
+    """``column`` (one value per frame) as an Arrow array, or None when it is not a plain column (then
+    ``datasets`` encodes it, and reports bad values in its own words)."""
+    try:
+        return _plain_array(column, feature)
+    except (pa.ArrowException, TypeError, ValueError):
+        return None
+
+
+def _plain_array(column, feature) -> pa.Array | None:
     if isinstance(feature, datasets.Value):
         values = np.asarray(column)
         if values.ndim != 1:

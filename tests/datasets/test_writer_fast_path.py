@@ -84,6 +84,7 @@ def test_arrow_conversion_takes_plain_columns_only():
     assert to_arrow(np.zeros((4, 2)), vector) is None  # wrong length: left to datasets' own checks
     assert to_arrow(np.zeros((4, 3)), value) is None
     assert to_arrow([{"a": 1}], datasets.Value("int64")) is None
+    assert to_arrow(np.array(["a", 3], dtype=object), datasets.Value("string")) is None
     assert to_arrow(np.zeros((2, 4, 4, 3), np.uint8), datasets.Image()) is None
 
 
