@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 from pathlib import Path
 
@@ -59,6 +60,11 @@ FLOAT32_FALLBACK_FACTOR = {"play_bc": 1.8, "lmp": 1.5}
 2-core AMD EPYC Zen 3 (AVX2), two jobs at once, one torch thread each: Play-BC 2x256 0.50 s/step (Zen 4,
 bf16: 0.28), 1x256 0.25 s/step, LMP 2x128 0.24 s/step (Zen 4: 0.16-0.18). It folds the CPU generation in
 with the precision: a measured ratio of two machines, not a model of either."""
+TWO_THREAD_SPEEDUP = 1.8
+"""Play-BC step speed with two torch threads and no other job (``--jobs=1 --torch_threads=2``) over the
+table's one thread beside another job: 2x256, float32, 0.25-0.31 vs 0.50 s/step on the 2-core Zen 3 EPYC
+(session 12). Not measured for LMP (smaller matrices), so LMP estimates ignore the thread count, nor for
+more than two threads, which are planned as two."""
 FRAMES_PER_HOUR = 30 * 3600
 
 
@@ -70,34 +76,40 @@ def _policy_int(overrides: list[str], key: str, default: int) -> int:
     return default
 
 
-def _policy_file_value(config_path: str, key: str, default):
-    """``policy.<key>`` of a ``lerobot-train`` override file, ``default`` when unreadable or absent."""
+def _config_factor(policy: str, config_path: str, overrides: list[str], device: str) -> float:
+    """The step-cost factor of a training stage's config (its ``lerobot-train`` override file, read once,
+    and its overrides): :data:`INPUT_SKIP_FACTOR` when ``input_skip_size`` > 0, times
+    :data:`FLOAT32_FALLBACK_FACTOR` when its ``policy.dtype`` falls back to float32 on this CPU."""
     try:
-        return json.loads(Path(config_path).read_text()).get("policy", {}).get(key, default)
+        policy_cfg = json.loads(Path(config_path).read_text()).get("policy", {})
+        if not isinstance(policy_cfg, dict):
+            policy_cfg = {}
     except (OSError, ValueError, AttributeError):
-        return default
-
-
-def _skip_factor(config_path: str, overrides: list[str]) -> float:
-    """:data:`INPUT_SKIP_FACTOR` when the train config (or an override) sets ``input_skip_size`` > 0, else 1."""
+        policy_cfg = {}
     try:
-        size = int(_policy_file_value(config_path, "input_skip_size", 0))
+        skip = int(policy_cfg.get("input_skip_size", 0))
     except (TypeError, ValueError):
-        size = 0
-    return INPUT_SKIP_FACTOR if _policy_int(overrides, "input_skip_size", size) > 0 else 1.0
-
-
-def _precision_factor(policy: str, config_path: str, overrides: list[str], device: str) -> float:
-    """:data:`FLOAT32_FALLBACK_FACTOR` when the stage's ``policy.dtype`` falls back to float32 on this CPU."""
-    dtype = str(_policy_file_value(config_path, "dtype", "float32"))
+        skip = 0
+    factor = INPUT_SKIP_FACTOR if _policy_int(overrides, "input_skip_size", skip) > 0 else 1.0
+    dtype = str(policy_cfg.get("dtype", "float32"))
     for flag in overrides:
         if flag.startswith("--policy.dtype="):
             dtype = flag.split("=", 1)[1]
     if device != "cpu" or dtype == "float32":
-        return 1.0
+        return factor
     from lerobot_play.policies.common.precision import autocast_supported
 
-    return 1.0 if autocast_supported("cpu", dtype) else FLOAT32_FALLBACK_FACTOR[policy]
+    return factor if autocast_supported("cpu", dtype) else factor * FLOAT32_FALLBACK_FACTOR[policy]
+
+
+def _threads_factor(policy: str, cfg: PipelineConfig) -> float:
+    """1 / :data:`TWO_THREAD_SPEEDUP` for a Play-BC stage given two or more torch threads without
+    oversubscribing the CPU, else 1 (the table's costs are for one thread each)."""
+    if policy != "play_bc" or cfg.device != "cpu" or cfg.torch_threads < 2:
+        return 1.0
+    if cfg.jobs * cfg.torch_threads > (os.cpu_count() or 1):
+        return 1.0
+    return 1.0 / TWO_THREAD_SPEEDUP
 
 
 def train_step_s(policy: str, hidden: int, batch_size: int, device: str = "cpu") -> float:
@@ -128,19 +140,15 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         )
         step = train_step_s("play_bc", hidden, cfg.play_bc.batch_size, cfg.device) * layers / 2
         p = cfg.play_bc
-        factor = _skip_factor(p.config_path, p.overrides) * _precision_factor(
-            "play_bc", p.config_path, p.overrides, cfg.device
-        )
-        return CLI_STARTUP_S + p.steps * step * factor
+        factor = _config_factor("play_bc", p.config_path, p.overrides, cfg.device)
+        return CLI_STARTUP_S + p.steps * step * factor * _threads_factor("play_bc", cfg)
     if group == "train_lmp":
         default = 2048 if "paper" in cfg.lmp.config_path else 256
         hidden = _policy_int(cfg.lmp.overrides, "decoder_hidden_size", default)
         step = train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
         p = cfg.lmp
-        factor = _skip_factor(p.config_path, p.overrides) * _precision_factor(
-            "lmp", p.config_path, p.overrides, cfg.device
-        )
-        return CLI_STARTUP_S + p.steps * step * factor
+        factor = _config_factor("lmp", p.config_path, p.overrides, cfg.device)
+        return CLI_STARTUP_S + p.steps * step * factor * _threads_factor("lmp", cfg)
     if group == "eval":
         from lerobot_play.envs.playroom.tasks import TASK_NAMES
 

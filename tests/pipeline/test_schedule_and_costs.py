@@ -1,12 +1,13 @@
-"""The runner starts the ready stage with the longest chain ahead of it first; estimates count Play-BC layers
-and the float32 fallback of bfloat16 configs."""
+"""The runner starts the ready stage with the longest chain ahead of it first; estimates count Play-BC layers,
+the float32 fallback of bfloat16 configs and a lone Play-BC's second torch thread."""
 
 from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
-from lerobot_play.pipeline.costs import CLI_STARTUP_S, FLOAT32_FALLBACK_FACTOR, estimate_s
+from lerobot_play.pipeline import costs
+from lerobot_play.pipeline.costs import CLI_STARTUP_S, FLOAT32_FALLBACK_FACTOR, TWO_THREAD_SPEEDUP, estimate_s
 from lerobot_play.pipeline.runner import Runner
 from lerobot_play.pipeline.stages import build_stages
 from lerobot_play.policies.common import precision
@@ -70,3 +71,18 @@ def test_training_estimates_count_the_float32_fallback(tmp_path, monkeypatch, su
     assert estimate_s("train_lmp", f32, stages["train_lmp_human_seed0"].command) == pytest.approx(
         bf16["train_lmp"]
     )
+
+
+@pytest.mark.parametrize(
+    ("jobs", "threads", "cores", "speedup"), [(1, 2, 2, True), (2, 2, 2, False), (1, 1, 2, False)]
+)
+def test_play_bc_estimate_counts_a_second_thread(tmp_path, monkeypatch, jobs, threads, cores, speedup):
+    monkeypatch.setattr(costs.os, "cpu_count", lambda: cores)
+    base = _sweep_config(tmp_path, jobs=2)
+    stages = {s.name: s for s in build_stages(base, tmp_path)[0]}
+    cfg = replace(base, jobs=jobs, torch_threads=threads)
+    for group, name in TRAIN_STAGES:
+        one, now = (estimate_s(group, c, stages[name].command) - CLI_STARTUP_S for c in (base, cfg))
+        # only Play-BC's gain was measured; two jobs of two threads each oversubscribe two cores
+        expected = one / TWO_THREAD_SPEEDUP if speedup and group == "train_play_bc" else one
+        assert now == pytest.approx(expected)
