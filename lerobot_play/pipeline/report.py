@@ -114,7 +114,14 @@ def _paper_lines(success: dict, coverage: list[dict]) -> list[str]:
     return lines
 
 
+def _pooled(c: dict) -> str:
+    """``successes / episodes`` of a condition, summed over its seeds and tasks."""
+    tasks = [t for m in c["seeds"].values() for t in m["tasks"].values()]
+    return f"{sum(t['successes'] for t in tasks)} / {sum(t['episodes'] for t in tasks)}"
+
+
 def _variant_lines(success: dict, coverage: list[dict]) -> list[str]:
+    """Each sweep variant next to the shipped condition it varies (same added play, same hours)."""
     variants = [c for c in success["conditions"] if c["variant"]]
     if not variants:
         return [
@@ -122,13 +129,26 @@ def _variant_lines(success: dict, coverage: list[dict]) -> list[str]:
             "(`--play_bc.capacities`, `--play.extra_episode_seconds`)."
         ]
     rates = {c["source"]: c["new_cells_per_hour"] for c in coverage}
+
+    def rate(c: dict) -> str:  # coverage labels a source "cloned (<generator>)" when there are several
+        found = [v for k, v in rates.items() if k.endswith(f"({c['generator']})")]
+        return f"{found[0]:.0f}" if found else "n/a"
+
+    keys = {(c["added"], c["hours"]) for c in variants}
+    shipped = [c for c in success["conditions"] if not c["variant"] and (c["added"], c["hours"]) in keys]
     lines = [
-        "| variant | condition | 18-task success % | new cells / hour of its cloned play |",
-        "|---|---|---:|---:|",
+        "| variant | condition | seeds | 18-task success % (mean +- std) | per seed | pooled successes "
+        "| new cells / hour of its cloned play |",
+        "|---|---|---:|---:|---|---:|---:|",
     ]
-    for c in variants:
-        rate = next((v for k, v in rates.items() if c["generator"] in k), float("nan"))
-        lines.append(f"| {c['variant']} | {c['name']} | {c['mean']:.1f} +- {c['std']:.1f} | {rate:.0f} |")
+    for c in shipped + variants:
+        per_seed = ", ".join(f"{m['success']:.1f}" for m in c["seeds"].values())
+        lines.append(
+            f"| {c['variant'] or 'shipped'} | {c['name']} | {len(c['seeds'])} | {c['mean']:.1f} +- "
+            f"{c['std']:.1f} | {per_seed} | {_pooled(c)} | {rate(c)} |"
+        )
+    if not shipped:
+        lines.append("\nThe shipped condition these vary is not in this run (`--only`).")
     lines.append(f"\nPaper, Play-BC capacity vs success %: {success['paper']['capacity']}.")
     return lines
 
