@@ -9,7 +9,8 @@ of the **human play's** std, so every condition is measured with the same yardst
 (end-effector distance to the goal's end-effector position). Random actions (uniform, seeded) and still
 actions are measured the same way as references.
 
-Prints one row per condition (mean +- std over seeds of the per-model means, and the successes) and writes
+Each model is measured in its own fresh worker process, so its numbers do not depend on ``--jobs`` or on
+which model ran before it. Prints one row per condition (mean +- std over seeds of the per-model means, and the successes) and writes
 the per-model, per-task numbers as JSON.
 
     python results/cpu/diagnostics/condition_progress.py RUN_DIR [--instances 5] [--jobs 2] [--out FILE]
@@ -20,6 +21,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
+import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -100,7 +103,11 @@ def main() -> None:
     std = human_env_std(args.run_dir)
     todo = [(name, None) for name in REFERENCES if args.references] + models(args.run_dir, args.conditions)
     names, checkpoints = zip(*todo, strict=True)
-    with ProcessPoolExecutor(args.jobs) as pool:
+    # every model in a fresh interpreter with a fixed hash seed, as each lerobot-eval stage is: in session 11
+    # (Zen 4) a model's numbers depended on which model its worker process had measured before
+    os.environ["PYTHONHASHSEED"] = "0"
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(args.jobs, mp_context=context, max_tasks_per_child=1) as pool:
         results = list(pool.map(measure, names, checkpoints, [std] * len(todo), [args.instances] * len(todo)))
     by_condition: dict[str, list[dict]] = {}
     for result in results:
