@@ -10,8 +10,8 @@ of the **human play's** std, so every condition is measured with the same yardst
 actions are measured the same way as references.
 
 Each model is measured in its own fresh worker process, so its numbers do not depend on ``--jobs`` or on
-which model ran before it. Prints one row per condition (mean +- std over seeds of the per-model means, and the successes) and writes
-the per-model, per-task numbers as JSON.
+which model ran before it. Prints one row per condition (mean +- std over seeds of the per-model means, and
+the successes) and writes the per-model, per-task numbers as JSON.
 
     python results/cpu/diagnostics/condition_progress.py RUN_DIR [--instances 5] [--jobs 2] [--out FILE]
         [--conditions GLOB] [--no-references]
