@@ -102,10 +102,10 @@ def _config_factor(policy: str, config_path: str, overrides: list[str], device: 
     return factor if autocast_supported("cpu", dtype) else factor * FLOAT32_FALLBACK_FACTOR[policy]
 
 
-def _threads_factor(policy: str, cfg: PipelineConfig) -> float:
+def _play_bc_threads_factor(cfg: PipelineConfig) -> float:
     """1 / :data:`TWO_THREAD_SPEEDUP` for a Play-BC stage given two or more torch threads without
     oversubscribing the CPU, else 1 (the table's costs are for one thread each)."""
-    if policy != "play_bc" or cfg.device != "cpu" or cfg.torch_threads < 2:
+    if cfg.device != "cpu" or cfg.torch_threads < 2:
         return 1.0
     if cfg.jobs * cfg.torch_threads > (os.cpu_count() or 1):
         return 1.0
@@ -141,14 +141,14 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         step = train_step_s("play_bc", hidden, cfg.play_bc.batch_size, cfg.device) * layers / 2
         p = cfg.play_bc
         factor = _config_factor("play_bc", p.config_path, p.overrides, cfg.device)
-        return CLI_STARTUP_S + p.steps * step * factor * _threads_factor("play_bc", cfg)
+        return CLI_STARTUP_S + p.steps * step * factor * _play_bc_threads_factor(cfg)
     if group == "train_lmp":
         default = 2048 if "paper" in cfg.lmp.config_path else 256
         hidden = _policy_int(cfg.lmp.overrides, "decoder_hidden_size", default)
         step = train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
         p = cfg.lmp
         factor = _config_factor("lmp", p.config_path, p.overrides, cfg.device)
-        return CLI_STARTUP_S + p.steps * step * factor * _threads_factor("lmp", cfg)
+        return CLI_STARTUP_S + p.steps * step * factor  # threads: see TWO_THREAD_SPEEDUP
     if group == "eval":
         from lerobot_play.envs.playroom.tasks import TASK_NAMES
 
