@@ -56,7 +56,7 @@ def attempt(task: str) -> Behaviour:
             action = solver.act(ctx.scene)
             if solver.done:
                 return
-            yield ctx.mover.mirror(action)
+            yield ctx.mover.follow(solver.mover, action)
 
     behaviour.__name__ = f"attempt_{task}"
     return behaviour

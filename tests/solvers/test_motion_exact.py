@@ -146,3 +146,41 @@ def test_log_and_exp_match_numpy_reference_bitwise():
             r = _exp_rotation(v) @ _exp_rotation(rng.normal(0, 0.3, 3))
             assert M._log_rotation(r).tobytes() == _log_rotation(r).tobytes()
             assert M._norm(v) == float(np.linalg.norm(v))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_follow_matches_mirror_bitwise(seed):
+    """A follower that takes the leader's mirror (``follow``) ends where mirroring the action itself would:
+    on the shared path, after the leader's state was changed behind its back, and for a foreign action."""
+    rng = np.random.default_rng(seed)
+    leader, follower, plain = (M.Mover(rng=np.random.default_rng(seed), tremor=0.001) for _ in range(3))
+    agent = _agent_pos(rng)
+    for m in (leader, follower, plain):
+        m.sync(agent, reset=True)
+    shared = 0
+    for step in range(200):
+        agent = agent + rng.normal(0, 0.002, 8).astype(np.float32)
+        for m in (leader, follower, plain):
+            m.sync(agent)
+        if step % 50 == 25:  # the leader's own target moved (a solver re-planned): the states part
+            leader.target = leader.target + 0.003
+        if step % 50 == 40:  # and they meet again
+            leader.take_over(follower)
+        action = leader.emit(rng.normal(0, 0.01, 3), float(rng.normal(0, 0.05)), rng.normal(0, 0.004, 2))
+        if step % 9 == 0:  # not the leader's output: the follower mirrors it itself
+            action = action.copy()
+        shared += leader._last_mirror is not None and action is leader._last_mirror[0]
+        a, b = follower.follow(leader, action), plain.mirror(action)
+        assert a.tobytes() == b.tobytes() and a is not action, step
+        for x, y in zip(_state(follower)[:4], _state(plain)[:4], strict=True):
+            assert np.asarray(x).tobytes() == np.asarray(y).tobytes(), step
+    assert 100 < shared < 200  # both paths were taken
+
+
+def test_ee_rotation_is_the_matrix_of_the_angles_even_for_signed_zeros():
+    from lerobot_play.envs.playroom.state import euler_xyz_to_matrix
+
+    for angles in ([0.1, -0.2, 0.3], [0.1, -0.2, 0.3], [0.0, -0.2, 0.3], [-0.0, -0.2, 0.3], [0.2, 0.0, -0.0]):
+        r = M._ee_rotation(np.array(angles))
+        assert r.tobytes() == euler_xyz_to_matrix(np.array(angles)).tobytes()
+        assert not r.flags.writeable

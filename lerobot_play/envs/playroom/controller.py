@@ -42,6 +42,9 @@ MAX_JOINT_STEP = 0.25
 JOINT_LIMIT_MARGIN = 0.01
 """Joint targets stay this far inside the joint ranges (rad)."""
 
+_clip = np._core.umath.clip
+"""The ufunc ``np.clip`` ends in, without its Python wrappers."""
+
 
 class DeltaEEController:
     """Integrates delta actions into a Cartesian target and maps it to joint targets.
@@ -159,17 +162,14 @@ class DeltaEEController:
         mujoco.mju_cholSolve(y, a6, rhs)
         np.matmul(jt, y, out=dq)
         dq += z
-        # limited per step and kept inside the joint ranges
-        np.minimum(dq, MAX_JOINT_STEP, out=dq)
-        np.maximum(dq, -MAX_JOINT_STEP, out=dq)
+        # limited per step and kept inside the joint ranges (clip = max(min(x, hi), lo) for lo < hi)
+        _clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP, out=dq)
         np.add(q, dq, out=qt)
         if (qt > self._qhi).any() or (qt < self._qlo).any():
             self._resolve_at_limits(q)
-            np.minimum(dq, MAX_JOINT_STEP, out=dq)
-            np.maximum(dq, -MAX_JOINT_STEP, out=dq)
+            _clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP, out=dq)
             np.add(q, dq, out=qt)
-        np.minimum(qt, self._qhi, out=qt)
-        np.maximum(qt, self._qlo, out=qt)
+        _clip(qt, self._qlo, self._qhi, out=qt)
         return qt
 
     def _resolve_at_limits(self, q: np.ndarray) -> None:

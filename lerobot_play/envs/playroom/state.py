@@ -84,6 +84,17 @@ class SceneState:
     @classmethod
     def from_observation(cls, agent_pos: np.ndarray, environment_state: np.ndarray) -> SceneState:
         """Build a snapshot from the env's ``agent_pos`` (8,) and ``environment_state`` (11,)."""
+        if (
+            isinstance(agent_pos, np.ndarray)
+            and isinstance(environment_state, np.ndarray)
+            and agent_pos.size == STATE_DIM
+            and environment_state.size == ENV_DIM
+            and agent_pos.dtype.kind == environment_state.dtype.kind == "f"
+        ):  # the per-step path (the play operator, every step): one concatenation, one check
+            v = np.concatenate((agent_pos.ravel(), environment_state.ravel()), dtype=np.float64)
+            if not np.isfinite(v).all():
+                raise ValueError(f"vector: expected finite values, got {v.tolist()}")
+            return cls._from_trusted(v)
         agent_pos = np.asarray(agent_pos, dtype=np.float64).reshape(-1)
         environment_state = np.asarray(environment_state, dtype=np.float64).reshape(-1)
         if agent_pos.shape != (STATE_DIM,) or environment_state.shape != (ENV_DIM,):

@@ -97,6 +97,7 @@ class Mover:
         self.ee_yaw = 0.0
         self.fingers_now = np.zeros(2)
         self.levelling = True  # turn the orientation target back to "pointing down"; off to keep a tilt
+        self._last_mirror: tuple | None = None  # (action returned, state before, state after): see follow()
 
     # ------------------------------------------------------------------ state
     def sync(self, agent_pos: np.ndarray, reset: bool = False) -> None:
@@ -104,7 +105,7 @@ class Mover:
         self.ee = np.asarray(agent_pos[0:3], dtype=np.float64)
         self.ee_yaw = float(agent_pos[5])
         self.fingers_now = np.asarray(agent_pos[6:8], dtype=np.float64)
-        self.rot_now = euler_xyz_to_matrix(agent_pos[3:6])
+        self.rot_now = _ee_rotation(agent_pos[3:6])
         if reset:
             self.target = self.ee.copy()
             self.yaw = self.ee_yaw
@@ -187,6 +188,7 @@ class Mover:
         """Clip ``action`` to the bounds and update the target mirror as the controller will; returns the
         clipped float32 action. Also for actions produced by another mover (a task solver's)."""
         action = _clip(np.asarray(action, dtype=np.float32), F.ACTION_LOW, F.ACTION_HIGH)
+        before = (self.target, self.rot_target, self.finger_target, self.ee, self.rot_now, self.fingers_now)
         self._mirror_rotation(action[3:6].astype(np.float64))
         # clip(clip(target + a, workspace), ee -/+ lead) and the same for the fingers, in Python floats
         a = action.tolist()
@@ -203,7 +205,35 @@ class Mover:
             v = _clamp(f[i] + a[6 + i], now[i] - lead, now[i] + lead)
             f[i] = _clamp(v, f_lo, f_hi)
         self.finger_target = np.array(f)
+        self._last_mirror = (action, before, (self.target, self.rot_target, self.finger_target))
         return action
+
+    def follow(self, leader: Mover, action: np.ndarray) -> Action:
+        """:meth:`mirror` of the action that ``leader`` just returned (a task solver's mover driving the same
+        controller): the same result, without computing it twice when it is the same computation.
+
+        When ``action`` is the array that ``leader``'s last :meth:`mirror` returned and this mover's state
+        was, bit for bit, the one that mirror started from (targets, end effector, orientation, fingers),
+        mirroring it here would repeat that computation on the same floats (clipping is idempotent): the
+        targets are taken from ``leader`` and only the yaw integral, which each mover keeps for itself, is
+        updated. Anything else goes through :meth:`mirror`. The arrays taken are never written in place
+        (every update assigns new ones), so sharing them is safe.
+        """
+        last = leader._last_mirror
+        if last is None or action is not last[0] or not self._state_is(last[1]):
+            return self.mirror(action)
+        self.target, self.rot_target, self.finger_target = last[2]
+        self.yaw = wrap_angle(self.yaw + float(action[5]))
+        self._last_mirror = None
+        return action.copy()
+
+    def _state_is(self, state: tuple) -> bool:
+        """Whether (target, rot_target, finger_target, ee, rot_now, fingers_now) are ``state``'s, bit for bit."""
+        mine = (self.target, self.rot_target, self.finger_target, self.ee, self.rot_now, self.fingers_now)
+        for a, b in zip(mine, state, strict=True):
+            if a is not b and (a.dtype != b.dtype or a.shape != b.shape or a.tobytes() != b.tobytes()):
+                return False
+        return True
 
     def _level(self) -> np.ndarray:
         """World-frame rotation increment that turns the orientation target towards level (same yaw)."""
@@ -364,6 +394,25 @@ class Mover:
 # Written for speed (they run several times per control step) with the exact float operations of the
 # plain numpy forms (recorded play must stay bit-identical): norms as sqrt(v.dot(v)) (what
 # np.linalg.norm computes), the trace summed left to right (as np.trace does), numpy's sin/cos/arccos.
+
+
+_LAST_ROTATION: tuple[list[float], np.ndarray] = ([], _EYE3)
+"""The last end-effector orientation :func:`_ee_rotation` computed: (Euler angles, matrix)."""
+
+
+def _ee_rotation(euler: np.ndarray) -> np.ndarray:
+    """``euler_xyz_to_matrix(euler)``, read-only; the operator's and its solver's movers sync to the same
+    observation every step, so the last result is returned again for the same angles (compared as floats;
+    a zero angle is always recomputed, since -0.0 == 0.0 and the sign of zero reaches the matrix)."""
+    global _LAST_ROTATION
+    angles = euler.tolist() if isinstance(euler, np.ndarray) else [float(a) for a in euler]
+    last_angles, last_matrix = _LAST_ROTATION
+    if angles == last_angles and 0.0 not in angles:
+        return last_matrix
+    matrix = euler_xyz_to_matrix(angles)
+    matrix.flags.writeable = False
+    _LAST_ROTATION = (angles, matrix)
+    return matrix
 
 
 def _norm(v: np.ndarray) -> float:
