@@ -25,9 +25,10 @@ def test_make_suite_regenerates_the_shipped_instances(tmp_path):
         for new, old in zip(regenerated[task], shipped[task][:2], strict=True):
             assert new.meta["seed"] == old.meta["seed"]
             # Same seeds, same solver rollouts; floats agree to rounding across CPU types (MuJoCo and
-            # numpy take different SIMD paths on AVX2 and AVX-512 machines: ~1e-13 here).
-            np.testing.assert_allclose(new.physics_state, old.physics_state, rtol=0, atol=1e-9)
-            np.testing.assert_allclose(new.goal, old.goal, rtol=0, atol=1e-9)
+            # numpy take different SIMD paths on AVX2 and AVX-512 machines: ~1e-13) and MuJoCo versions
+            # (the suite was made with 4.0.1; the pinned 4.1.0 moves settled goals by up to 9.5e-9).
+            np.testing.assert_allclose(new.physics_state, old.physics_state, rtol=0, atol=1e-7)
+            np.testing.assert_allclose(new.goal, old.goal, rtol=0, atol=1e-7)
 
 
 def test_tour_writes_videos_and_contact_sheet(tmp_path, capsys):
