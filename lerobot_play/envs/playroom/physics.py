@@ -195,7 +195,7 @@ class PlayroomPhysics:
     def read_observation(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> None:
         """Fill ``agent_pos`` (8,) and ``environment_state`` (11,) in place (any float dtype)."""
         p = self._site_xpos[self.ee_site]
-        r = self._site_xmat[self.ee_site]  # row-major world-from-EE
+        r = self._site_xmat[self.ee_site].tolist()  # row-major world-from-EE, as Python floats
         # relative to home: R_rel = R_ee @ diag(1, -1, -1) (negate columns 1 and 2)
         rel = (r[0], -r[1], -r[2], r[3], -r[4], -r[5], r[6], -r[7], -r[8])
         agent_pos[0:3] = p
@@ -326,7 +326,9 @@ def _contiguous(addresses: np.ndarray, what: str) -> slice:
 
 
 def _quat_to_euler_xyz(q: np.ndarray) -> tuple[float, float, float]:
-    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    w, x, y, z = (
+        q.tolist() if isinstance(q, np.ndarray) else (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
+    )
     r = (
         1 - 2 * (y * y + z * z),
         2 * (x * y - w * z),

@@ -104,6 +104,10 @@ class SceneState:
             )
         return cls.from_vector(np.concatenate([agent_pos, environment_state]))
 
+    def agent_pos(self) -> np.ndarray:
+        """The 8-D robot state (end-effector position, Euler angles, fingers): ``to_vector()[:8]``."""
+        return np.concatenate((self.ee_pos, self.ee_euler, self.fingers), dtype=np.float64)
+
     def to_vector(self) -> np.ndarray:
         """The 19-D float64 vector (robot 8 + environment 11) in the order of ``FULL_STATE_NAMES``."""
         return np.concatenate(

@@ -94,7 +94,7 @@ class ScriptedSolver:
     def reset(self, obs) -> None:
         """Start a new attempt from the observation ``obs`` (see :func:`scene_from_obs`)."""
         self.scene = self.start = scene_from_obs(obs)
-        self.mover.sync(self.scene.to_vector()[: F.STATE_DIM], reset=True)
+        self.mover.sync(self.scene.agent_pos(), reset=True)
         self.done = False
         self._gen = self.script()
 
@@ -106,7 +106,7 @@ class ScriptedSolver:
         if self._gen is None:
             raise RuntimeError(f"{type(self).__name__}.act: call reset(obs) first")
         self.scene = scene_from_obs(obs)
-        self.mover.sync(self.scene.to_vector()[: F.STATE_DIM])
+        self.mover.sync(self.scene.agent_pos())
         if not self.done:
             try:
                 return next(self._gen)

@@ -98,6 +98,7 @@ class Mover:
         self.fingers_now = np.zeros(2)
         self.levelling = True  # turn the orientation target back to "pointing down"; off to keep a tilt
         self._last_mirror: tuple | None = None  # (action returned, state before, state after): see follow()
+        self._last_level: tuple | None = None  # (rot_target, its levelling increment): see _level_values()
 
     # ------------------------------------------------------------------ state
     def sync(self, agent_pos: np.ndarray, reset: bool = False) -> None:
@@ -240,9 +241,22 @@ class Mover:
         return np.array(self._level_values())
 
     def _level_values(self) -> list[float]:
-        """:meth:`_level` as three Python floats."""
+        """:meth:`_level` as three Python floats.
+
+        The increment depends on the orientation target alone. While the target is level and the yaw is not
+        commanded, the mirror keeps the same array from step to step (no rotation to apply), so the last
+        result is reused for the same array (never written in place: every update assigns a new one).
+        """
         r = self.rot_target
-        yaw = self.target_heading()
+        last = self._last_level
+        if last is not None and last[0] is r:
+            return list(last[1])
+        values = self._level_values_of(r)
+        self._last_level = (r, tuple(values))
+        return values
+
+    def _level_values_of(self, r: np.ndarray) -> list[float]:
+        yaw = float(np.arctan2(r[1, 0], r[0, 0]))
         c, s = np.cos(yaw), np.sin(yaw)
         level = np.array([c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]).reshape(3, 3)
         x, y, _ = _log_rotation_values(level @ r.T)  # its z (yaw) is commanded separately: 0
