@@ -20,6 +20,7 @@ from collections.abc import Iterator
 import datasets
 import numpy as np
 import pyarrow as pa
+from datasets.fingerprint import generate_random_fingerprint
 
 
 def to_arrow(column, feature) -> pa.Array | None:
@@ -57,7 +58,23 @@ def _from_dict(mapping: dict, features=None, **kwargs) -> datasets.Dataset:
             array = to_arrow(column, features[key]) if key in features else None
             converted[key] = column if array is None else array
         mapping = converted
-    return datasets.Dataset.from_dict(mapping, features=features, **kwargs)
+    return _Unhashed.from_dict(mapping, features=features, **kwargs)
+
+
+class _Unhashed(datasets.Dataset):
+    """A ``datasets.Dataset`` that is not fingerprinted by hashing its table.
+
+    ``Dataset.__init__`` without a fingerprint pickles the whole table to hash it (about a quarter of
+    ``save_episode``'s time for a 1800-frame episode). LeRobot only writes the episode's table to parquet and
+    drops the object; a fingerprint names a dataset for ``datasets``' cache, so a random one, as ``datasets``
+    itself uses when hashing fails, is enough. The table and the parquet bytes are unchanged.
+    """
+
+    def __init__(self, arrow_table, info=None, split=None, indices_table=None, fingerprint=None):
+        fingerprint = fingerprint if fingerprint is not None else generate_random_fingerprint()
+        super().__init__(
+            arrow_table, info=info, split=split, indices_table=indices_table, fingerprint=fingerprint
+        )
 
 
 class _DatasetsWithArrowColumns(types.ModuleType):
