@@ -90,9 +90,13 @@ def _lifted(start: SceneState, now: SceneState) -> bool:
 
 
 def _in_drawer(s: SceneState) -> bool:
-    x, y, z = s.block_pos.tolist()
+    return block_in_drawer(*s.block_pos.tolist(), s.drawer)
+
+
+def block_in_drawer(x: float, y: float, z: float, drawer: float) -> bool:
+    """Whether a block centred at (x, y, z) lies in the drawer tray, the drawer ``drawer`` m open."""
     x0, x1 = layout.DRAWER_INNER_X
-    y_back = layout.DRAWER_INNER_Y_CLOSED[1] - s.drawer
+    y_back = layout.DRAWER_INNER_Y_CLOSED[1] - drawer
     return bool(x0 <= x <= x1 and y <= y_back and layout.DRAWER_FLOOR_Z - 0.01 <= z <= IN_DRAWER_MAX_Z)
 
 
