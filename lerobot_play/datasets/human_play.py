@@ -147,7 +147,8 @@ def record_play(
             action = None
             n += 1
             env_state = obs[F.ENV_KEY_ENV_STATE]
-            if np.linalg.norm(env_state[:3] - anchor) > STUCK_DIST:
+            moved = env_state[:3] - anchor
+            if np.sqrt(moved.dot(moved)) > STUCK_DIST:  # np.linalg.norm's own float32 arithmetic
                 still_since, anchor = 0, env_state[:3].copy()
             else:
                 still_since += 1

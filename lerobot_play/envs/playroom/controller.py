@@ -44,6 +44,8 @@ JOINT_LIMIT_MARGIN = 0.01
 
 _clip = np._core.umath.clip
 """The ufunc ``np.clip`` ends in, without its Python wrappers."""
+_any = np.logical_or.reduce
+"""``ndarray.any`` of a bool vector without its Python wrapper."""
 
 
 class DeltaEEController:
@@ -165,7 +167,7 @@ class DeltaEEController:
         # limited per step and kept inside the joint ranges (clip = max(min(x, hi), lo) for lo < hi)
         _clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP, out=dq)
         np.add(q, dq, out=qt)
-        if (qt > self._qhi).any() or (qt < self._qlo).any():
+        if _any(qt > self._qhi) or _any(qt < self._qlo):
             self._resolve_at_limits(q)
             _clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP, out=dq)
             np.add(q, dq, out=qt)

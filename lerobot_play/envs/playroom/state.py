@@ -92,7 +92,7 @@ class SceneState:
             and agent_pos.dtype.kind == environment_state.dtype.kind == "f"
         ):  # the per-step path (the play operator, every step): one concatenation, one check
             v = np.concatenate((agent_pos.ravel(), environment_state.ravel()), dtype=np.float64)
-            if not np.isfinite(v).all():
+            if not np.logical_and.reduce(np.isfinite(v)):  # isfinite(v).all(), without its Python wrapper
                 raise ValueError(f"vector: expected finite values, got {v.tolist()}")
             return cls._from_trusted(v)
         agent_pos = np.asarray(agent_pos, dtype=np.float64).reshape(-1)
