@@ -3,7 +3,9 @@
 Measures, in one run, on one core (the process is pinned to one CPU):
 
 1. ``record``: ``record_play`` into a fresh dataset (operator + env + writer + per-episode atomic commit);
-2. ``baseline``: the same operator and env steps with the same seed, writing nothing; and (1) again with
+2. ``baseline``: ``record_play`` into a writer that stores nothing, so it takes the recording's exact steps
+   (operator, env, episode cuts and scene resets; before session 14 it ran the operator and env without the
+   recorder's resets, so its steps parted from the recording's after the first reset); and (1) again with
    LeRobot's own per-row column encoding (``writer.ARROW_COLUMNS = False``), the before of the Arrow columns;
 3. the per-episode writer costs on synthetic 1800-frame episodes: stock ``save_episode`` (with LeRobot's
    per-frame ``embed_images`` pass) vs ours without that pass, without and with the Arrow columns
@@ -29,9 +31,8 @@ import numpy as np
 
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets import writer as writer_module
-from lerobot_play.datasets.human_play import make_play_env, record_play, stream_seed
+from lerobot_play.datasets.human_play import make_play_env, record_play
 from lerobot_play.datasets.writer import PlayDatasetWriter, _sealed_save, play_features
-from lerobot_play.operators.play_operator import PlayOperator
 
 SYNTHETIC_FRAMES = 1800  # one 60 s episode
 
@@ -49,20 +50,35 @@ def bench_record(root: Path, frames: int, episode_frames: int, seed: int) -> tup
     return w1 - w0, c1 - c0, stats.frames
 
 
-def bench_baseline(frames: int, seed: int) -> tuple[float, float]:
+class _NullWriter:
+    """The writer interface :func:`record_play` uses, storing nothing: the baseline takes the recording's
+    exact steps (the same episode cuts and scene resets), so record/baseline is the writer's cost alone."""
+
+    camera_names: tuple[str, ...] = ()
+
+    def __init__(self) -> None:
+        self.num_episodes = 0
+
+    def start_episode(self, seed: int, source: str | None = None) -> None:
+        pass
+
+    def add_frame(self, state, environment_state, action, images=None) -> None:
+        pass
+
+    def discard_episode(self) -> None:
+        pass
+
+    def save_episode(self) -> int:
+        self.num_episodes += 1
+        return self.num_episodes
+
+
+def bench_baseline(frames: int, episode_frames: int, seed: int) -> tuple[float, float, int]:
     env = make_play_env()
-    op = PlayOperator(seed=stream_seed(seed, 0))
-    obs, _ = env.reset(seed=int(np.random.default_rng(stream_seed(seed, 0)).integers(2**31)))
-    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
     w0, c0 = _clock()
-    for _ in range(frames):
-        action = op.act(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
-        obs, _, terminated, _, _ = env.step(action)
-        if terminated:
-            obs, _ = env.reset()
-            op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
+    stats = record_play(_NullWriter(), frames, episode_frames, seed, env=env)
     w1, c1 = _clock()
-    return w1 - w0, c1 - c0
+    return w1 - w0, c1 - c0, stats.frames
 
 
 def _fill(ds_or_writer, rng: np.random.Generator, writer_api: bool) -> None:
@@ -137,7 +153,9 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp(prefix="bench_record_"))
     try:
         paths = bench_writer_paths(tmp)
-        base_wall, base_cpu = bench_baseline(frames, args.seed)
+        base_wall, base_cpu, base_frames = bench_baseline(
+            frames, int(args.episode_seconds * F.FPS), args.seed
+        )
         writer_module.ARROW_COLUMNS = False
         old_wall, _, old_frames = bench_record(
             tmp / "play_stock_columns", frames, int(args.episode_seconds * F.FPS), args.seed
@@ -160,17 +178,18 @@ def main() -> None:
         f"arrow_columns_speedup={paths['save_episode_no_embed_s'] / paths['save_episode_no_embed_arrow_s']:.2f}"
     )
     print(
-        f"baseline (operator + env, no writing): {frames / base_wall:.0f} frames/s wall, {frames / base_cpu:.0f} /s cpu"
+        f"baseline (the recording's steps, no writer): {base_frames / base_wall:.0f} frames/s wall,"
+        f" {base_frames / base_cpu:.0f} /s cpu"
     )
     print(
         f"record (operator + env + writer):      {rec_frames / rec_wall:.0f} frames/s wall, {rec_frames / rec_cpu:.0f} /s cpu"
     )
     print(
-        f"record, LeRobot's column encoding:     {old_frames / old_wall:.0f} frames/s wall"
-        f" (record_vs_baseline_throughput={(old_frames / old_wall) / (frames / base_wall):.3f})"
+        f"record, LeRobot's column encoding:       {old_frames / old_wall:.0f} frames/s wall"
+        f" (record_vs_baseline_throughput={(old_frames / old_wall) / (base_frames / base_wall):.3f})"
     )
     print(f"arrow_columns_record_speedup={(rec_frames / rec_wall) / (old_frames / old_wall):.3f}")
-    print(f"record_vs_baseline_throughput={(rec_frames / rec_wall) / (frames / base_wall):.3f}")
+    print(f"record_vs_baseline_throughput={(rec_frames / rec_wall) / (base_frames / base_wall):.3f}")
     print(f"realtime_factor_cpu={rec_frames / F.FPS / rec_cpu:.1f}")
     print(f"realtime_factor={rec_frames / F.FPS / rec_wall:.1f}")
 
