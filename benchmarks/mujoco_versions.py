@@ -28,11 +28,10 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+from physics_options import start_play  # the benchmark beside this one (same operator start)
 
 from lerobot_play.datasets import features as F  # noqa: N812
-from lerobot_play.datasets.human_play import make_play_env, stream_seed
 from lerobot_play.envs.playroom.physics import SCENE_XML
-from lerobot_play.operators.play_operator import PlayOperator
 
 SPEC = "mjSTATE_INTEGRATION"
 
@@ -61,11 +60,8 @@ print(mujoco.__version__, best / len(t["ctrl"]) * 1e6, digest)
 
 def record_trace(path: Path, frames: int, seed: int) -> None:
     """The start state and per-step actuator targets of ``frames`` steps of operator play."""
-    env = make_play_env()
+    env, op, obs = start_play(seed)
     physics = env.unwrapped.physics
-    op = PlayOperator(seed=stream_seed(seed, 0))
-    obs, _ = env.reset(seed=int(np.random.default_rng(stream_seed(seed, 0)).integers(2**31)))
-    op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
     spec = getattr(mujoco.mjtState, SPEC)
     state = np.empty(mujoco.mj_stateSize(physics.model, spec))
     mujoco.mj_getState(physics.model, physics.data, state, spec)

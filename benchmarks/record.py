@@ -21,6 +21,7 @@ Usage: ``.venv/bin/python benchmarks/record.py [--minutes=3] [--episode_seconds=
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import shutil
 import tempfile
@@ -42,9 +43,14 @@ def _clock() -> tuple[float, float]:
 
 
 def bench_record(root: Path, frames: int, episode_frames: int, seed: int) -> tuple[float, float, int]:
+    return _timed_record(lambda: PlayDatasetWriter(root, producer="bench"), frames, episode_frames, seed)
+
+
+def _timed_record(open_writer, frames: int, episode_frames: int, seed: int) -> tuple[float, float, int]:
+    """Wall and CPU seconds of ``record_play`` into ``open_writer()`` (opening and closing it included)."""
     env = make_play_env()
     w0, c0 = _clock()
-    with PlayDatasetWriter(root, producer="bench") as writer:
+    with open_writer() as writer:
         stats = record_play(writer, frames, episode_frames, seed, env=env)
     w1, c1 = _clock()
     return w1 - w0, c1 - c0, stats.frames
@@ -74,11 +80,7 @@ class _NullWriter:
 
 
 def bench_baseline(frames: int, episode_frames: int, seed: int) -> tuple[float, float, int]:
-    env = make_play_env()
-    w0, c0 = _clock()
-    stats = record_play(_NullWriter(), frames, episode_frames, seed, env=env)
-    w1, c1 = _clock()
-    return w1 - w0, c1 - c0, stats.frames
+    return _timed_record(lambda: contextlib.nullcontext(_NullWriter()), frames, episode_frames, seed)
 
 
 def _fill(ds_or_writer, rng: np.random.Generator, writer_api: bool) -> None:

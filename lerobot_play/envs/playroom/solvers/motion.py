@@ -123,8 +123,7 @@ class Mover:
 
     def target_heading(self) -> float:
         """Heading of the orientation target (rad, from home): the yaw that levelling keeps."""
-        r = self.rot_target
-        return float(np.arctan2(r[1, 0], r[0, 0]))
+        return _heading(self.rot_target)
 
     def resync_yaw(self) -> float:
         """Set the yaw the turns plan from (:attr:`yaw`, an integral of the commanded turns) to the heading of
@@ -256,7 +255,7 @@ class Mover:
         return values
 
     def _level_values_of(self, r: np.ndarray) -> list[float]:
-        yaw = float(np.arctan2(r[1, 0], r[0, 0]))
+        yaw = _heading(r)
         c, s = np.cos(yaw), np.sin(yaw)
         level = np.array([c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]).reshape(3, 3)
         x, y, _ = _log_rotation_values(level @ r.T)  # its z (yaw) is commanded separately: 0
@@ -427,6 +426,11 @@ def _ee_rotation(euler: np.ndarray) -> np.ndarray:
     matrix.flags.writeable = False
     _LAST_ROTATION = (angles, matrix)
     return matrix
+
+
+def _heading(r: np.ndarray) -> float:
+    """Heading (rad, about world z) of the rotation matrix ``r``'s x axis."""
+    return float(np.arctan2(r[1, 0], r[0, 0]))
 
 
 def _norm(v: np.ndarray) -> float:
