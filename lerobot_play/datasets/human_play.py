@@ -2,10 +2,9 @@
 
 The scene runs continuously: behaviours chain without resets, and episodes are cut at the first behaviour
 boundary after ``episode_seconds`` (hard cap: ``episode_seconds + MAX_OVERRUN_S``). The scene is reset
-only when the physics becomes unstable (that episode is discarded), when the block has not moved for
-``STUCK_S`` (the operator cannot reach it: a person would tidy up), or when it has lain in the drawer for
-``DRAWER_STUCK_S`` (it moves with the drawer, so it is never still there, and grasp_lift out of the drawer
-often fails: seed 0 left it there for 25 of 32 minutes under MuJoCo 4.1.0).
+only when the physics becomes unstable (that episode is discarded), or at the end of an episode after
+which the scene is stuck (:mod:`lerobot_play.datasets.stuck_scene`: the block has not moved for
+``STUCK_S``, or has lain in the drawer for ``DRAWER_STUCK_S``), as a person would tidy up.
 
 Seeds: the run's ``seed`` and the number of episodes already in the dataset (non-zero when resuming)
 make one ``numpy.random.SeedSequence``; its first word seeds the operator and the env's scene resets and
@@ -28,21 +27,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lerobot_play.datasets import features as F
+from lerobot_play.datasets.stuck_scene import StuckWatch
 from lerobot_play.datasets.writer import PlayDatasetWriter
-from lerobot_play.envs.playroom.tasks import block_in_drawer
 
 logger = logging.getLogger(__name__)
 
 MAX_OVERRUN_S = 15.0
 """An episode ends at most this long after ``episode_seconds`` even mid-behaviour (s)."""
-STUCK_S = 45.0
-"""Reset the scene when the block has not moved for this long (s)."""
-STUCK_DIST = 0.01
-"""Block displacement that counts as moving (m)."""
-DRAWER_STUCK_S = 60.0
-"""Reset the scene when the block has lain in the drawer this long (s): time for several attempts to lift it
-out (each ends within ``play_operator.MAX_BEHAVIOUR_S``) between other play."""
-_DRAWER = F.ENV_NAMES.index("drawer")
 NOISE_STREAM = 1
 """Second word of the execution-noise RNG's seed (the first is the stream seed)."""
 
@@ -124,7 +115,7 @@ def record_play(
     rng = np.random.default_rng(sseed)
     obs = _reset(env, operator, int(rng.integers(2**31)))
     hard_cap = episode_frames + int(MAX_OVERRUN_S * F.FPS)
-    still_since, anchor, in_drawer = 0, obs[F.ENV_KEY_ENV_STATE][:3].copy(), 0
+    watch = StuckWatch(obs[F.ENV_KEY_ENV_STATE])
     action = None  # computed but not yet applied: it opens the next episode when a cut falls before it
     while stats.frames < total_frames:
         want = min(episode_frames, total_frames - stats.frames)
@@ -146,14 +137,7 @@ def record_play(
                 operator.sync_position_target(controller.target_pos)
             action = None
             n += 1
-            env_state = obs[F.ENV_KEY_ENV_STATE]
-            moved = env_state[:3] - anchor
-            if np.sqrt(moved.dot(moved)) > STUCK_DIST:  # np.linalg.norm's own float32 arithmetic
-                still_since, anchor = 0, env_state[:3].copy()
-            else:
-                still_since += 1
-            x, y, z = env_state[:3].tolist()
-            in_drawer = in_drawer + 1 if block_in_drawer(x, y, z, float(env_state[_DRAWER])) else 0
+            watch.update(obs[F.ENV_KEY_ENV_STATE])
             if terminated:
                 unstable = True
                 logger.warning(
@@ -169,11 +153,14 @@ def record_play(
             writer.save_episode()
             stats.episodes += 1
             stats.frames += n
-        if unstable or still_since > STUCK_S * F.FPS or in_drawer > DRAWER_STUCK_S * F.FPS:
+        stuck = "" if unstable else watch.stuck()
+        if unstable or stuck:
+            if stuck:
+                logger.info("resetting the scene: %s", stuck)
             obs = _reset(env, operator, int(rng.integers(2**31)))
             action = None
             stats.resets += 1
-            still_since, anchor, in_drawer = 0, obs[F.ENV_KEY_ENV_STATE][:3].copy(), 0
+            watch.restart(obs[F.ENV_KEY_ENV_STATE])
     stats.behaviours = dict(getattr(operator, "started", {}))
     return stats
 

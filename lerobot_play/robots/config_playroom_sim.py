@@ -16,6 +16,10 @@ class PlayroomSimConfig(RobotConfig):
         seed: seed of the first scene (and of every auto-reset scene, in sequence).
         auto_reset_steps: reset the scene every this many ``send_action`` calls (the Robot API has no
             reset hook); 0 = never. E.g. ``episode_time_s * fps`` to start every episode afresh.
+        stuck_reset: also reset the scene as soon as it is stuck, by the rules of ``lerobot-play record``
+            (:mod:`lerobot_play.datasets.stuck_scene`: the block still for 45 s, or 60 s in the drawer).
+            Checked after every action, so the reset may fall inside an episode, as a reset after
+            unstable physics does.
         render_cameras: Playroom cameras to return as images (``observation.images.<cam>``); none by default.
             (Not called ``cameras``: LeRobot's RobotConfig reserves that name for real camera configs.)
         image_size: height and width of the rendered images (pixels).
@@ -24,6 +28,7 @@ class PlayroomSimConfig(RobotConfig):
 
     seed: int = 0
     auto_reset_steps: int = 0
+    stuck_reset: bool = True
     render_cameras: list[str] = field(default_factory=list)
     image_size: int = 128
     sim_id: str = "default"

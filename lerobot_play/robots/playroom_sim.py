@@ -12,13 +12,17 @@ the Teleoperator API gives no observation) can read the scene it acts on.
 
 from __future__ import annotations
 
+import logging
 from typing import Any
 
 import numpy as np
 from lerobot.robots.robot import Robot
 
 from lerobot_play.datasets import features as F
+from lerobot_play.datasets.stuck_scene import StuckWatch
 from lerobot_play.robots.config_playroom_sim import PlayroomSimConfig
+
+logger = logging.getLogger(__name__)
 
 _LIVE_SIMS: dict[str, PlayroomSim] = {}
 
@@ -52,6 +56,7 @@ class PlayroomSim(Robot):
         self._obs: dict | None = None
         self._rng = np.random.default_rng(config.seed)
         self._steps_since_reset = 0
+        self._watch: StuckWatch | None = None
         self.reset_count = 0
 
     # ------------------------------------------------------------------ features
@@ -103,6 +108,7 @@ class PlayroomSim(Robot):
         """Start a new free-play scene (seeded from ``config.seed``, in sequence)."""
         self._obs, _ = self._env.reset(seed=int(self._rng.integers(2**31)))
         self._steps_since_reset = 0
+        self._watch = StuckWatch(self._obs[F.ENV_KEY_ENV_STATE])
         self.reset_count += 1
 
     @property
@@ -128,8 +134,12 @@ class PlayroomSim(Robot):
         vec = np.clip(vec, F.ACTION_LOW, F.ACTION_HIGH)
         self._obs, _, terminated, _, _ = self._env.step(vec)
         self._steps_since_reset += 1
+        self._watch.update(self._obs[F.ENV_KEY_ENV_STATE])
+        stuck = self._watch.stuck() if self.config.stuck_reset else ""
         auto = self.config.auto_reset_steps
-        if terminated or (auto and self._steps_since_reset >= auto):
+        if stuck:
+            logger.info("%s: resetting the scene: %s", self, stuck)
+        if terminated or stuck or (auto and self._steps_since_reset >= auto):
             self.reset_scene()
         return dict(zip(F.ACTION_NAMES, vec.tolist(), strict=True))
 
