@@ -303,9 +303,10 @@ class PlayDatasetWriter:
         episode = self._episode
         if episode is None:
             raise RuntimeError("add_frame() before start_episode()")
-        images = images or {}
-        if set(images) != set(self.camera_names):
-            raise ValueError(f"images has cameras {sorted(images)}, expected {sorted(self.camera_names)}")
+        if images or self.camera_names:
+            images = images or {}
+            if set(images) != set(self.camera_names):
+                raise ValueError(f"images has cameras {sorted(images)}, expected {sorted(self.camera_names)}")
         if not self._buffered:  # LeRobot's per-frame path (its image writer needs it for cameras)
             frame = {
                 F.OBS_STATE: _vector(state, F.STATE_DIM, "state"),
@@ -316,7 +317,7 @@ class PlayDatasetWriter:
                 PRODUCER_KEY: self.producer,
                 "task": PLAY_TASK,
             }
-            for cam, img in images.items():
+            for cam, img in (images or {}).items():
                 frame[F.OBS_IMAGES_PREFIX + cam] = img
             self._dataset.add_frame(frame)
         else:
@@ -407,6 +408,12 @@ def _deferred_sigint() -> Iterator[None]:
         previous(signal.SIGINT, None)
 
 
+_STATE_SHAPE, _ENV_SHAPE, _ACTION_SHAPE = (F.STATE_DIM,), (F.ENV_DIM,), (F.ACTION_DIM,)
+_ACTION_START = F.STATE_DIM + F.ENV_DIM
+_sum = np.add.reduce
+"""``ndarray.sum`` without its Python wrapper (the same reduction)."""
+
+
 class _FrameRows:
     """The float32 frames of one episode (state | environment_state | action per row), in a growing
     buffer: one row copy and one finiteness check per frame instead of LeRobot's per-frame dict path."""
@@ -418,18 +425,25 @@ class _FrameRows:
         self._buf = np.empty((capacity, self._WIDTH), dtype=np.float32)
         self.n = 0
 
-    def append(self, *vectors) -> None:
+    def append(self, state, environment_state, action) -> None:
         if self.n == len(self._buf):
             self._buf = np.concatenate([self._buf, np.empty_like(self._buf)])
-        row, start = self._buf[self.n], 0
-        for value, (field, dim) in zip(vectors, self._DIMS, strict=True):
-            if getattr(value, "shape", None) == (dim,):
-                row[start : start + dim] = value  # the same float32 cast as np.asarray(value, np.float32)
-            else:
+        row = self._buf[self.n]
+        if (
+            getattr(state, "shape", None) == _STATE_SHAPE
+            and getattr(environment_state, "shape", None) == _ENV_SHAPE
+            and getattr(action, "shape", None) == _ACTION_SHAPE
+        ):  # the same float32 casts as np.asarray(value, np.float32)
+            row[: F.STATE_DIM] = state
+            row[F.STATE_DIM : _ACTION_START] = environment_state
+            row[_ACTION_START:] = action
+        else:
+            start = 0
+            for value, (field, dim) in zip((state, environment_state, action), self._DIMS, strict=True):
                 row[start : start + dim] = _vector(value, dim, field)
-            start += dim
+                start += dim
         # float64 sum of float32 values cannot overflow: it is finite iff every entry is
-        if not math.isfinite(row.sum(dtype=np.float64)):
+        if not math.isfinite(_sum(row, dtype=np.float64)):
             start = 0
             for field, dim in self._DIMS:
                 _vector(row[start : start + dim], dim, field)  # raises naming the field

@@ -109,7 +109,7 @@ class DeltaEEController:
         a = action.tolist() if isinstance(action, np.ndarray) else [float(v) for v in action]
         if not all(map(math.isfinite, a)):
             raise ValueError(f"action: expected finite values, got {a}")
-        a = [min(max(a[i], lo[i]), hi[i]) for i in range(8)]
+        a = [min(max(v, low), high) for v, low, high in zip(a, lo, hi, strict=True)]
         self._update_position_target(a)
         self._update_orientation_target(a)
         self.physics.set_arm_ctrl(self._solve_ik(), self._update_finger_targets(a))
