@@ -68,12 +68,20 @@ more than two threads, which are planned as two."""
 FRAMES_PER_HOUR = 30 * 3600
 
 
-def _policy_int(overrides: list[str], key: str, default: int) -> int:
-    """The integer ``--policy.<key>=N`` of ``overrides`` (the first such flag), else ``default``."""
+def _policy_flag(overrides: list[str], key: str) -> str | None:
+    """The value of ``--policy.<key>=`` in ``overrides``: the last such flag, which is the one that
+    ``lerobot-train`` (draccus) applies; None without one."""
+    value = None
     for flag in overrides:
         if flag.startswith(f"--policy.{key}="):
-            return int(flag.split("=", 1)[1])
-    return default
+            value = flag.split("=", 1)[1]
+    return value
+
+
+def _policy_int(overrides: list[str], key: str, default: int) -> int:
+    """The integer ``--policy.<key>=N`` of ``overrides`` (the last such flag), else ``default``."""
+    value = _policy_flag(overrides, key)
+    return default if value is None else int(value)
 
 
 def _config_factor(policy: str, config_path: str, overrides: list[str], device: str) -> float:
@@ -91,10 +99,7 @@ def _config_factor(policy: str, config_path: str, overrides: list[str], device: 
     except (TypeError, ValueError):
         skip = 0
     factor = INPUT_SKIP_FACTOR if _policy_int(overrides, "input_skip_size", skip) > 0 else 1.0
-    dtype = str(policy_cfg.get("dtype", "float32"))
-    for flag in overrides:
-        if flag.startswith("--policy.dtype="):
-            dtype = flag.split("=", 1)[1]
+    dtype = _policy_flag(overrides, "dtype") or str(policy_cfg.get("dtype", "float32"))
     if device != "cpu" or dtype == "float32":
         return factor
     from lerobot_play.policies.common.precision import autocast_supported

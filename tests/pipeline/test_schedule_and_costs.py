@@ -73,6 +73,24 @@ def test_training_estimates_count_the_float32_fallback(tmp_path, monkeypatch, su
     )
 
 
+def test_repeated_policy_flags_count_as_lerobot_train_reads_them(tmp_path):
+    cfg = _sweep_config(tmp_path, jobs=2)
+    stages = {s.name: s for s in build_stages(cfg, tmp_path)[0]}
+    command = stages["train_play_bc"].command
+
+    def estimate(*flags: str) -> float:
+        play_bc = replace(cfg.play_bc, overrides=[*cfg.play_bc.overrides, *flags])
+        return estimate_s("train_play_bc", replace(cfg, play_bc=play_bc), command)
+
+    # draccus applies the last of repeated flags; so do the estimates (layers scale the step cost)
+    assert estimate("--policy.rnn_num_layers=4", "--policy.rnn_num_layers=1") == pytest.approx(
+        estimate("--policy.rnn_num_layers=1")
+    )
+    assert estimate("--policy.rnn_num_layers=4", "--policy.rnn_num_layers=1") < estimate(
+        "--policy.rnn_num_layers=4"
+    )
+
+
 @pytest.mark.parametrize(
     ("jobs", "threads", "cores", "speedup"), [(1, 2, 2, True), (2, 2, 2, False), (1, 1, 2, False)]
 )
