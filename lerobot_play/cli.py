@@ -1,8 +1,9 @@
 """``lerobot-play <command> [--key=value ...]``: thin dispatch to :mod:`lerobot_play.scripts`.
 
 Each command lives in its own module with a ``main(argv: list[str]) -> None`` that parses LeRobot-style
-``--key=value`` flags (draccus) and calls library code. Modules are imported only when their command runs,
-so ``lerobot-play --help`` is instant.
+``--key=value`` flags (draccus) and calls library code. Modules are imported only when their command runs;
+importing the package itself registers its configs with LeRobot, which imports LeRobot and torch (about 4 s
+on a 2-core Zen 3 box, also for ``--help``, and twice with ``--numerics=portable``, which re-executes).
 
 ``--numerics=portable`` (anywhere on the command line, for any command) runs the command with AVX2-level
 numpy and OpenBLAS kernels, so that seeded play data is the same on AVX2 and AVX-512 CPUs
