@@ -15,7 +15,10 @@ Measures, in one run, on one core (the process is pinned to one CPU):
 Prints frames/s for each, the ratio record/baseline, and as its LAST line
 ``realtime_factor=<simulated seconds per wall second>`` of the recording (1).
 
-Usage: ``.venv/bin/python benchmarks/record.py [--minutes=3] [--episode_seconds=60] [--seed=0]``
+``--repeats=N`` runs (2) and (1) alternately N times and reports the median of each: on a machine whose
+speed drifts (a shared VM), one baseline and one recording minutes apart can differ by 10 % on their own.
+
+Usage: ``.venv/bin/python benchmarks/record.py [--minutes=3] [--episode_seconds=60] [--seed=0] [--repeats=1]``
 """
 
 from __future__ import annotations
@@ -77,6 +80,12 @@ class _NullWriter:
     def save_episode(self) -> int:
         self.num_episodes += 1
         return self.num_episodes
+
+
+def _median_run(runs: list[tuple[float, float, int]]) -> tuple[float, float, int]:
+    """The run of median wall-clock throughput (the lower middle one of an even count)."""
+    ordered = sorted(runs, key=lambda run: run[2] / run[0])
+    return ordered[(len(ordered) - 1) // 2]
 
 
 def bench_baseline(frames: int, episode_frames: int, seed: int) -> tuple[float, float, int]:
@@ -147,32 +156,37 @@ def main() -> None:
     parser.add_argument("--episode_seconds", type=float, default=60.0)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cpu", type=int, default=None, help="CPU to pin to (default: the first allowed)")
+    parser.add_argument("--repeats", type=int, default=1, help="alternating baseline/record pairs (median)")
     args = parser.parse_args()
+    if args.repeats < 1:
+        parser.error(f"--repeats={args.repeats}: expected >= 1")
     if hasattr(os, "sched_setaffinity"):
         cpu = args.cpu if args.cpu is not None else min(os.sched_getaffinity(0))
         os.sched_setaffinity(0, {cpu})
-    frames = int(args.minutes * 60 * F.FPS)
+    frames, episode_frames = int(args.minutes * 60 * F.FPS), int(args.episode_seconds * F.FPS)
     tmp = Path(tempfile.mkdtemp(prefix="bench_record_"))
     try:
         paths = bench_writer_paths(tmp)
-        base_wall, base_cpu, base_frames = bench_baseline(
-            frames, int(args.episode_seconds * F.FPS), args.seed
-        )
         writer_module.ARROW_COLUMNS = False
-        old_wall, _, old_frames = bench_record(
-            tmp / "play_stock_columns", frames, int(args.episode_seconds * F.FPS), args.seed
-        )
+        old_wall, _, old_frames = bench_record(tmp / "play_stock_columns", frames, episode_frames, args.seed)
         writer_module.ARROW_COLUMNS = True
-        rec_wall, rec_cpu, rec_frames = bench_record(
-            tmp / "play", frames, int(args.episode_seconds * F.FPS), args.seed
-        )
+        base_runs, rec_runs = [], []
+        for i in range(args.repeats):
+            base_runs.append(bench_baseline(frames, episode_frames, args.seed))
+            rec_runs.append(bench_record(tmp / f"play{i}", frames, episode_frames, args.seed))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    base_wall, base_cpu, base_frames = _median_run(base_runs)
+    rec_wall, rec_cpu, rec_frames = _median_run(rec_runs)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(
-        f"config: {args.minutes} min of play, {args.episode_seconds} s episodes, seed {args.seed}, no video, 1 core"
+        f"config: {args.minutes} min of play, {args.episode_seconds} s episodes, seed {args.seed}, no video, 1 core, "
+        f"{args.repeats} alternating baseline/record pair(s), median"
     )
     print(f"load average (1 min) during the run: {load:.2f}")
+    if args.repeats > 1:
+        for name, runs in (("baseline", base_runs), ("record", rec_runs)):
+            print(f"{name} runs (frames/s wall, in order): {', '.join(f'{n / w:.0f}' for w, _, n in runs)}")
     for name, value in paths.items():
         print(f"writer per {SYNTHETIC_FRAMES}-frame episode: {name}={value:.3f}")
     print(f"embed_images_speedup={paths['stock_save_episode_s'] / paths['save_episode_no_embed_s']:.1f}")
