@@ -17,6 +17,7 @@ Prints frames/s for each, the ratio record/baseline, and as its LAST line
 
 ``--repeats=N`` runs (2) and (1) alternately N times and reports the median of each: on a machine whose
 speed drifts (a shared VM), one baseline and one recording minutes apart can differ by 10 % on their own.
+The run with LeRobot's column encoding is made once, before the pairs, so its ratios are single runs.
 
 Usage: ``.venv/bin/python benchmarks/record.py [--minutes=3] [--episode_seconds=60] [--seed=0] [--repeats=1]``
 """
@@ -201,7 +202,7 @@ def main() -> None:
         f"record (operator + env + writer):      {rec_frames / rec_wall:.0f} frames/s wall, {rec_frames / rec_cpu:.0f} /s cpu"
     )
     print(
-        f"record, LeRobot's column encoding:       {old_frames / old_wall:.0f} frames/s wall"
+        f"record, LeRobot's column encoding (one run, before the pairs): {old_frames / old_wall:.0f} frames/s wall"
         f" (record_vs_baseline_throughput={(old_frames / old_wall) / (base_frames / base_wall):.3f})"
     )
     print(f"arrow_columns_record_speedup={(rec_frames / rec_wall) / (old_frames / old_wall):.3f}")

@@ -70,11 +70,13 @@ def record_viewer_play(
                 action, event = _step_command(keys, pad, now, fingers)
             if event == "save" and writer.pending_frames:
                 writer.save_episode()
-                print(f"saved episode {writer.num_episodes - 1}")
+                print(
+                    f"saved episode {writer.num_episodes - 1}", flush=True
+                )  # a person (or a pipe) waits on it
                 writer.start_episode(seed=seed)
             elif event == "discard":
                 writer.discard_episode()
-                print("discarded the episode in progress")
+                print("discarded the episode in progress", flush=True)
                 writer.start_episode(seed=seed)
             writer.add_frame(
                 obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE], action, obs.get(F.ENV_KEY_PIXELS)
@@ -83,7 +85,10 @@ def record_viewer_play(
                 obs, _, terminated, _, info = env.step(action)
             viewer.sync()
             if terminated:
-                print(f"physics unstable ({info['unstable_reason']}): episode discarded, scene reset")
+                print(
+                    f"physics unstable ({info['unstable_reason']}): episode discarded, scene reset",
+                    flush=True,
+                )
                 writer.discard_episode()
                 obs, _ = env.reset()
                 writer.start_episode(seed=seed)

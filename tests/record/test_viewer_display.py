@@ -27,8 +27,8 @@ from lerobot_play.teleoperators.keyboard_mapping import HOLD_S
 pytestmark = [pytest.mark.skipif(bool(xdisplay.MISSING), reason=xdisplay.SKIP_REASON), pytest.mark.slow]
 
 WINDOW = "MuJoCo"
-LET_GO_S = HOLD_S + 0.3
-"""Wait after the last press of a key until its motion has stopped."""
+LET_GO_S = HOLD_S + 0.6
+"""Wait after the last press of a key until its motion has stopped (with room for a slow software renderer)."""
 
 
 @pytest.fixture(scope="module")
@@ -43,6 +43,7 @@ class _Recording:
     def __init__(self, root: Path, display: str) -> None:
         exe = Path(sys.executable).with_name("lerobot-play")
         env = {**os.environ, "DISPLAY": display, "MUJOCO_GL": "glfw"}
+        env.pop("PYTHONUNBUFFERED", None)  # the command itself must flush what a person waits for
         self.proc = subprocess.Popen(
             [str(exe), "record", "--operator=keyboard", f"--output_dir={root}", "--seed=0"],
             env=env,
@@ -52,9 +53,14 @@ class _Recording:
         )
         self.lines: queue.Queue[str] = queue.Queue()
         self.output: list[str] = []
-        threading.Thread(target=self._read, daemon=True).start()
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
         self.display = display
-        self.window = xdisplay.wait_for_window(display, WINDOW)
+        try:
+            self.window = xdisplay.wait_for_window(display, WINDOW)
+        except BaseException:
+            self.kill()
+            raise
 
     def _read(self) -> None:
         for line in self.proc.stdout:
@@ -82,7 +88,7 @@ class _Recording:
 
     def finish(self, timeout_s: float = 60.0) -> str:
         self.proc.wait(timeout_s)
-        time.sleep(0.2)  # the reader thread drains the pipe
+        self._reader.join(timeout_s)  # it ends at the pipe's end of file
         return "".join(self.output)
 
     def kill(self) -> None:

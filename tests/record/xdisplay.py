@@ -1,8 +1,9 @@
 """A real X display for viewer tests: Xvfb (a virtual X server with Mesa's software OpenGL), key events
 sent to a window with xdotool, and the window manager's close request sent with libX11.
 
-Xvfb and xdotool are Debian packages (``apt-get install xvfb xdotool``); ``.ci/run`` installs them. Tests
-that need them skip, naming what is missing, on a machine without them.
+Xvfb, xdotool and Mesa's software OpenGL are Debian packages (``apt-get install xvfb xdotool
+libgl1-mesa-dri``); ``.ci/run`` installs them. Tests that need them skip, naming what is missing, on a machine
+without them.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import ctypes.util
+import glob
 import os
 import select
 import shutil
@@ -17,8 +19,17 @@ import subprocess
 import time
 from collections.abc import Iterator
 
+
+def _mesa_software_gl() -> bool:
+    """Whether Mesa's software OpenGL driver (what GLX on Xvfb renders with) and libX11 are installed."""
+    drivers = glob.glob("/usr/lib/*/dri/swrast_dri.so") + glob.glob("/usr/lib*/dri/swrast_dri.so")
+    return bool(drivers) and ctypes.util.find_library("X11") is not None
+
+
 MISSING = [tool for tool in ("Xvfb", "xdotool") if shutil.which(tool) is None]
-SKIP_REASON = f"needs {' and '.join(MISSING)} (Debian: apt-get install xvfb xdotool; .ci/run installs them)"
+if not _mesa_software_gl():
+    MISSING.append("Mesa's software OpenGL (swrast_dri.so) with libX11")
+SKIP_REASON = f"needs {' and '.join(MISSING)} (Debian: apt-get install xvfb xdotool libgl1-mesa-dri; .ci/run installs them)"
 
 
 @contextlib.contextmanager
