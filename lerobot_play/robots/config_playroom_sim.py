@@ -19,7 +19,8 @@ class PlayroomSimConfig(RobotConfig):
         stuck_reset: also reset the scene as soon as it is stuck, by the rules of ``lerobot-play record``
             (:mod:`lerobot_play.datasets.stuck_scene`: the block still for 45 s, or 60 s in the drawer).
             Checked after every action, so the reset may fall inside an episode, as a reset after
-            unstable physics does.
+            unstable physics does: that episode then holds a jump between two scenes, and a hindsight
+            window across it can label a task that never happened.
         render_cameras: Playroom cameras to return as images (``observation.images.<cam>``); none by default.
             (Not called ``cameras``: LeRobot's RobotConfig reserves that name for real camera configs.)
         image_size: height and width of the rendered images (pixels).

@@ -5,6 +5,10 @@ frame), so 32 minutes of its play take 32 minutes. This script makes the same ca
 fast as they go and writes each frame (the observation before the action, and the action) into a play
 dataset in 60 s episodes, so ``lerobot-play play-stats`` can count what the stock path records.
 
+An episode also ends where the robot reset its scene (a stuck scene, or unstable physics). ``lerobot-record``
+keeps such a jump inside its episode, and hindsight windows across it would count task events that never
+happened: about 11 per 32-minute run here, with 6-8 stuck resets each.
+
 Usage: ``.venv/bin/python results/cpu/extra/stock_path/drive_stock_path.py DIR --minutes=32 --seed=0
 [--stuck_reset=false]``
 """
@@ -37,15 +41,22 @@ def main() -> None:
     teleop.connect()
     frames, episode = int(args.minutes * 60 * F.FPS), 60 * F.FPS
     try:
-        with PlayDatasetWriter(args.output_dir, producer="stock_path", source="human") as writer:
-            for start in tqdm(range(0, frames, episode), unit="episode"):
+        with (
+            PlayDatasetWriter(args.output_dir, producer="stock_path", source="human") as writer,
+            tqdm(total=frames, unit="frame") as bar,
+        ):
+            done = 0
+            while done < frames:
                 writer.start_episode(seed=args.seed)
-                for _ in range(min(episode, frames - start)):
+                resets = robot.reset_count
+                while writer.pending_frames < episode and done < frames and robot.reset_count == resets:
                     obs = robot.get_observation()
                     action = robot.send_action(teleop.get_action())
                     state = np.array([obs[k] for k in F.FULL_STATE_NAMES], dtype=np.float32)
                     vec = np.array([action[k] for k in F.ACTION_NAMES], dtype=np.float32)
                     writer.add_frame(state[: F.STATE_DIM], state[F.STATE_DIM :], vec)
+                    done += 1
+                    bar.update()
                 writer.save_episode()
     finally:
         teleop.disconnect()
