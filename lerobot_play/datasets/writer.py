@@ -303,10 +303,9 @@ class PlayDatasetWriter:
         episode = self._episode
         if episode is None:
             raise RuntimeError("add_frame() before start_episode()")
-        if images or self.camera_names:
-            images = images or {}
-            if set(images) != set(self.camera_names):
-                raise ValueError(f"images has cameras {sorted(images)}, expected {sorted(self.camera_names)}")
+        images = images or {}
+        if (images or self.camera_names) and set(images) != set(self.camera_names):  # no sets without cameras
+            raise ValueError(f"images has cameras {sorted(images)}, expected {sorted(self.camera_names)}")
         if not self._buffered:  # LeRobot's per-frame path (its image writer needs it for cameras)
             frame = {
                 F.OBS_STATE: _vector(state, F.STATE_DIM, "state"),
@@ -317,7 +316,7 @@ class PlayDatasetWriter:
                 PRODUCER_KEY: self.producer,
                 "task": PLAY_TASK,
             }
-            for cam, img in (images or {}).items():
+            for cam, img in images.items():
                 frame[F.OBS_IMAGES_PREFIX + cam] = img
             self._dataset.add_frame(frame)
         else:

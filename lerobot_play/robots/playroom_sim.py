@@ -134,8 +134,10 @@ class PlayroomSim(Robot):
         vec = np.clip(vec, F.ACTION_LOW, F.ACTION_HIGH)
         self._obs, _, terminated, _, _ = self._env.step(vec)
         self._steps_since_reset += 1
-        self._watch.update(self._obs[F.ENV_KEY_ENV_STATE])
-        stuck = self._watch.stuck() if self.config.stuck_reset else ""
+        stuck = ""
+        if self.config.stuck_reset:
+            self._watch.update(self._obs[F.ENV_KEY_ENV_STATE])
+            stuck = self._watch.stuck()
         auto = self.config.auto_reset_steps
         if stuck:
             logger.info("%s: resetting the scene: %s", self, stuck)
