@@ -1,9 +1,9 @@
 """Expected running time per stage, from costs measured on the 2-core development box (CPU, no GPU).
 
-The numbers are the stage times of the `cpu` pipeline's session-11 run (2026-12-21) on a 2-core AMD EPYC
+The numbers are the stage times of the `cpu` pipeline's run of 2026-12-21 (commit be19fd3) on a 2-core AMD EPYC
 with AVX-512 (Zen 4), two jobs at once, one torch thread each (see ``docs/pipeline.md``). Other CPUs differ:
 where the configs' ``bf16`` mixed precision falls back to float32 (no AVX-512 BF16/AMX) training steps cost
-:data:`FLOAT32_FALLBACK_FACTOR` times more (measured on a Zen 3 EPYC in session 12). The runner uses them for the plan
+:data:`FLOAT32_FALLBACK_FACTOR` times more (measured on a Zen 3 EPYC, 2026-12-22). The runner uses them for the plan
 (``--dry_run=true``) and the first ETA, then rescales the ETA by the measured/estimated ratio of the stages
 done so far.
 """
@@ -56,14 +56,14 @@ INPUT_SKIP_FACTOR = 1.4
 (two jobs on the 2-core EPYC box, docs/results/decoder_input_skip.md)."""
 FLOAT32_FALLBACK_FACTOR = {"play_bc": 1.8, "lmp": 1.5}
 """Step cost where a ``bfloat16`` config trains in float32 instead (a CPU without AVX-512 BF16/AMX, see
-:mod:`lerobot_play.policies.common.precision`) over the table's bf16 cost: measured in session 12 on a
+:mod:`lerobot_play.policies.common.precision`) over the table's bf16 cost: measured on 2026-12-22 on a
 2-core AMD EPYC Zen 3 (AVX2), two jobs at once, one torch thread each: Play-BC 2x256 0.50 s/step (Zen 4,
 bf16: 0.28), 1x256 0.25 s/step, LMP 2x128 0.24 s/step (Zen 4: 0.16-0.18). It folds the CPU generation in
 with the precision: a measured ratio of two machines, not a model of either."""
 TWO_THREAD_SPEEDUP = 1.8
 """Play-BC step speed with two torch threads and no other job (``--jobs=1 --torch_threads=2``) over the
 table's one thread beside another job: 2x256, float32, 0.25-0.31 vs 0.50 s/step on the 2-core Zen 3 EPYC
-(session 12). Not measured for LMP (smaller matrices), so LMP estimates ignore the thread count, nor for
+(2026-12-22). Not measured for LMP (smaller matrices), so LMP estimates ignore the thread count, nor for
 more than two threads, which are planned as two."""
 FRAMES_PER_HOUR = 30 * 3600
 

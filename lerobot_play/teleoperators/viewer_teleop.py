@@ -7,7 +7,7 @@ effector, 5/Insert toggles the gripper, Enter saves the episode, ./Delete discar
 :mod:`lerobot_play.teleoperators.gamepad_mapping`): sticks move, A toggles the gripper, Start saves, Back
 discards (the keyboard's Enter and Delete work too). Closing the window saves the episode in progress if it is at
 least :data:`MIN_EPISODE_S` long; Ctrl-C drops it. Needs a display (X11/Wayland with GLFW); the key and
-stick mappings are tested headless, and whole sessions on a virtual X display (Xvfb) with X key events and
+stick mappings are tested headless, and whole recordings on a virtual X display (Xvfb) with X key events and
 a virtual SDL joystick (``tests/record/test_viewer_display.py``).
 """
 
