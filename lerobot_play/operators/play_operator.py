@@ -69,7 +69,7 @@ operator also goes for the moves that make a rarely seen task possible (a standi
 REST_PROB = 0.25
 """Chance (v7) that, when a behaviour ends with the hand free, the next one is a return to the rest pose
 (``interludes.rest``: home, wrist level, fingers 3-4 cm open, a 0.5-3 s pause). Not after a rest, nor in place
-of a retry. Measured over 10 min at seeds 0-3 (docs/play_data.md, "Rests and tidy-ups"): 27-36 % of the task
+of a retry. Measured over 10 min at seeds 0-3 (docs/experiments/2026-12-22-operator-rests.md): 27-36 % of the task
 attempts then start at home, where the neutral evaluation suite starts every task (v6: 1-2 %, the first
 attempts after a scene reset), for 8 % fewer task events per minute (9.05 vs 9.89); 0.12 gave 11-18 %, and
 0.4 gave 34-43 % for 25 % fewer events."""

@@ -1,4 +1,4 @@
-"""Print the before/after tables of docs/play_data.md ("Rests and tidy-ups") from the raw files here.
+"""Print the before/after tables of docs/experiments/2026-12-22-operator-rests.md from the raw files here.
 
 ``python table.py`` reads ``playstats_<setting>_s<S>.json`` (``lerobot-play play-stats --json``) and
 ``home_<setting>_s<S>.json`` (``home_share.py``) for every setting and seed present.
