@@ -1,14 +1,14 @@
-"""Hindsight task labels and state-space coverage of play data.
+"""Hindsight task labels of play data.
 
 - :func:`hindsight_labels` slides windows over each episode's 19-D states and asks
   ``tasks.achieved_tasks(start, now)`` at the steps of every window, as the paper's hindsight relabelling
   does: a :class:`Label` says "from frame ``start`` the task was achieved at frame ``end``".
   :func:`count_events` merges the overlapping windows of one occurrence into one event.
-- :func:`coverage_cells` is the paper's coverage measure: each of the 11 environment dims quantised into
-  10 bins (8 equal bins between a reference min and max, plus one below and one above), counting the
-  unique occupied cells.
 - :func:`load_play_arrays` reads the needed columns of a LeRobotDataset straight from its Arrow table
   (fast; no per-item decoding).
+
+The coverage measure of play data is :mod:`lerobot_play.analysis.coverage`; ``lerobot-play play-stats``
+reports task events and coverage per source.
 """
 
 from __future__ import annotations
@@ -27,8 +27,6 @@ START_STRIDE = 15
 """Steps between window starts."""
 NOW_STRIDE = 3
 """Steps between the frames checked inside a window."""
-INNER_BINS = 8
-"""Equal-width bins between the reference min and max of each dim (plus one below, one above)."""
 
 
 @dataclass(frozen=True)
@@ -104,34 +102,6 @@ def count_events(labels: list[Label], start_stride: int = START_STRIDE) -> Count
     return events
 
 
-def coverage_cells(
-    env_states: np.ndarray, low: np.ndarray | None = None, high: np.ndarray | None = None
-) -> int:
-    """Number of unique occupied cells of the quantised environment state.
-
-    Args:
-        env_states: (N, 11) environment states.
-        low, high: reference min/max per dim (default: the data's own), e.g. those of human play when
-            measuring how much new space cloned play covers.
-    """
-    return len(np.unique(quantize(env_states, low, high), axis=0))
-
-
-def quantize(
-    env_states: np.ndarray, low: np.ndarray | None = None, high: np.ndarray | None = None
-) -> np.ndarray:
-    """(N, D) int8 bin indices in 0..9: 0 below ``low``, 1..8 the equal bins, 9 above ``high``."""
-    x = np.asarray(env_states, dtype=np.float64)
-    if x.ndim != 2:
-        raise ValueError(f"env_states has shape {x.shape}, expected (N, D)")
-    low = x.min(axis=0) if low is None else np.asarray(low, dtype=np.float64)
-    high = x.max(axis=0) if high is None else np.asarray(high, dtype=np.float64)
-    width = np.where(high > low, (high - low) / INNER_BINS, 1.0)
-    inner = np.clip(np.floor((x - low) / width), 0, INNER_BINS - 1) + 1
-    bins = np.where(x < low, 0, np.where(x > high, INNER_BINS + 1, inner))
-    return bins.astype(np.int8)
-
-
 def load_play_arrays(root: str | Path, repo_id: str = "local/play") -> dict[str, np.ndarray]:
     """``states`` (N, 19), ``env_states`` (N, 11), ``actions`` (N, 8), ``episode_index`` (N,) of a dataset."""
     from lerobot.datasets import LeRobotDataset
@@ -148,20 +118,3 @@ def load_play_arrays(root: str | Path, repo_id: str = "local/play") -> dict[str,
         "actions": column(F.ACTION),
         "episode_index": table.column("episode_index").to_numpy(),
     }
-
-
-def breadth_report(root: str | Path, repo_id: str = "local/play") -> str:
-    """A text report of a play dataset: minutes, task occurrences (hindsight) and env-state coverage.
-
-    Run: ``python -c "from lerobot_play.datasets.labeling import breadth_report as b; print(b('DIR'))"``.
-    """
-    from lerobot_play.envs.playroom.tasks import TASK_NAMES
-
-    arrays = load_play_arrays(root, repo_id)
-    events = count_events(hindsight_labels(arrays["states"], arrays["episode_index"]))
-    minutes = len(arrays["states"]) / F.FPS / 60
-    lines = [f"{root}: {minutes:.1f} min, {len(np.unique(arrays['episode_index']))} episodes"]
-    lines += [f"  {name:<20} {events.get(name, 0):>5}" for name in TASK_NAMES]
-    lines.append(f"  tasks seen: {sum(1 for n in TASK_NAMES if events.get(n))}/{len(TASK_NAMES)}")
-    lines.append(f"  coverage_cells={coverage_cells(arrays['env_states'])} (10 bins x 11 env dims)")
-    return "\n".join(lines)

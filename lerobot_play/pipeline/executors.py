@@ -77,7 +77,7 @@ def merge(stage: Stage, runner: Runner) -> None:
 
 def eval_report(stage: Stage, runner: Runner) -> None:
     """``lerobot-play eval-report`` on the eval stage's ``eval_info.json``."""
-    from lerobot_play.eval_report import write_report
+    from lerobot_play.analysis.success import write_report
 
     eval_dir = runner.by_name[stage.deps[0]].output
     write_report(eval_dir / "eval_info.json")

@@ -1,8 +1,9 @@
 """The analyses: per-condition 18-task success read from the eval JSON files, and the paper's figures.
 
 Every number comes from ``OUT/eval/<condition>/seed<k>/eval_info.json`` (stock ``lerobot-eval`` output),
-parsed by :func:`lerobot_play.eval_report.load_eval_info`: a model's score is the mean of its per-task
-success rates; a condition's is the mean +- sample standard deviation of that score over seeds.
+parsed by :func:`lerobot_play.analysis.success.load_eval_info`: a model's score is the mean of its per-task
+success rates (:func:`~lerobot_play.analysis.success.task_average`); a condition's is the mean +- sample
+standard deviation of that score over seeds (:func:`~lerobot_play.analysis.success.seed_summary`).
 """
 
 from __future__ import annotations
@@ -12,6 +13,8 @@ import statistics
 from dataclasses import asdict
 from pathlib import Path
 
+from lerobot_play.analysis.plots import Series, line_chart
+from lerobot_play.analysis.success import load_eval_info, seed_summary, task_average
 from lerobot_play.pipeline.config import PipelineConfig
 from lerobot_play.pipeline.stages import Condition
 
@@ -32,12 +35,10 @@ def eval_info_path(out: Path, cond: Condition, seed: int) -> Path:
 
 def model_result(path: Path) -> dict:
     """One model's 18-task result from its ``eval_info.json``: mean success % and per-task counts."""
-    from lerobot_play.eval_report import load_eval_info
-
     tasks = load_eval_info(path)
     return {
         "eval_info": str(path),
-        "success": 100 * sum(t.rate for t in tasks) / len(tasks),
+        "success": 100 * task_average(tasks),
         "tasks": {t.name: {"episodes": t.episodes, "successes": t.successes} for t in tasks},
     }
 
@@ -45,7 +46,7 @@ def model_result(path: Path) -> dict:
 def condition_result(cond: Condition, seeds: list[int], out: Path) -> dict:
     """Mean +- std (over seeds) of the 18-task success, and per-task success % averaged over seeds."""
     models = {str(seed): model_result(eval_info_path(out, cond, seed)) for seed in seeds}
-    scores = [m["success"] for m in models.values()]
+    mean, std = seed_summary([m["success"] for m in models.values()])
     names = list(next(iter(models.values()))["tasks"])
     per_task = {
         name: 100
@@ -57,8 +58,8 @@ def condition_result(cond: Condition, seeds: list[int], out: Path) -> dict:
     return {
         **asdict(cond),
         "seeds": models,
-        "mean": statistics.fmean(scores),
-        "std": statistics.stdev(scores) if len(scores) > 1 else 0.0,
+        "mean": mean,
+        "std": std,
         "per_task": per_task,
     }
 
@@ -73,8 +74,6 @@ def _curve(results: list[dict], added: str) -> tuple[list[float], list[float], l
 
 def write_analyses(conditions: list[Condition], cfg: PipelineConfig, out: Path, output: Path) -> dict:
     """``success.json`` (every condition) and ``success_vs_hours.png`` (the main figure) into ``output``'s folder."""
-    from lerobot_play.pipeline.plots import Series, line_chart
-
     results = [condition_result(c, cfg.lmp.seeds, out) for c in conditions]
     output.parent.mkdir(parents=True, exist_ok=True)
     series = [Series("human + cloned", *_curve(results, "cloned"))]
@@ -82,9 +81,9 @@ def write_analyses(conditions: list[Condition], cfg: PipelineConfig, out: Path, 
         series.append(Series("human + random", *_curve(results, "random")))
     series = [line for line in series if line.x]  # ``--only`` may leave a curve without points
     png = output.with_name("success_vs_hours.png")
-    title = f"18-task success vs hours of play added ({len(cfg.lmp.seeds)} seed(s), error bars: std)"
+    title = f"18-task success vs play added ({len(cfg.lmp.seeds)} seed(s), error bars: std over seeds)"
     if series:
-        line_chart(series, png, title, "hours added", "success %", ymax=100)
+        line_chart(series, png, title, "play added to human play (h)", "18-task success (%)", upper=100)
     figure = png.name if series else None
     data = {"conditions": results, "seeds": cfg.lmp.seeds, "figure": figure, "paper": PAPER}
     output.write_text(json.dumps(data, indent=1))

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import draccus
 
-from lerobot_play.eval_report import INTERVALS, write_report, write_sweep_report
+from lerobot_play.analysis.success import INTERVALS, write_report, write_sweep_report
 
 
 @dataclass

@@ -8,8 +8,8 @@ by their per-frame ``source`` column, and for each source the command reports
   :func:`~lerobot_play.datasets.labeling.count_events`, per task and in total;
 - which of the 18 tasks occur at least once;
 - the quantised-cell coverage of the 11 env dims (10 bins, edges from the human data's min/max:
-  :class:`lerobot_play.coverage.Quantizer`), per source and cumulative human -> each other source
-  (:func:`lerobot_play.coverage.coverage_curve`).
+  :class:`lerobot_play.analysis.coverage.Quantizer`), per source and cumulative human -> each other source
+  (:func:`lerobot_play.analysis.coverage.coverage_curve`).
 
 Human frames come from the first dataset that has any (a merged human + cloned dataset repeats the same
 human play); with no human frames at all, the first source found is the bin reference instead.
@@ -179,7 +179,7 @@ def play_stats(plays: list[SourcePlay]) -> tuple[list[SourceStats], list[dict]]:
         One :class:`SourceStats` per source, and the cumulative coverage curves (reference first, then
         each other source on top of the reference alone) as ``SourceCoverage.to_dict()`` dicts.
     """
-    from lerobot_play.coverage import Quantizer, count_cells, coverage_curve
+    from lerobot_play.analysis.coverage import Quantizer, count_cells, coverage_curve
     from lerobot_play.datasets.labeling import count_events, hindsight_labels
 
     if not plays:

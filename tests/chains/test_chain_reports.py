@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from lerobot_play.eval_report import load_eval_info, markdown_report, write_sweep_report
+from lerobot_play.analysis.success import load_eval_info, markdown_report, write_sweep_report
 
 
 def _eval_info(path, per_task):

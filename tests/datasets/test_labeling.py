@@ -1,4 +1,4 @@
-"""Hindsight labels and coverage on hand-built state sequences."""
+"""Hindsight labels on hand-built state sequences."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lerobot_play.datasets import features as F
-from lerobot_play.datasets.labeling import count_events, coverage_cells, hindsight_labels, quantize
+from lerobot_play.datasets.labeling import count_events, hindsight_labels
 from lerobot_play.envs.playroom import layout
 
 RED = F.STATE_DIM + 8  # index of button_red in the 19-D state
@@ -36,19 +36,6 @@ def test_a_press_across_an_episode_boundary_is_not_labelled():
     states[50:, RED] = 0.012
     labels = hindsight_labels(states, np.repeat([0, 1], 50), window=60, start_stride=5, now_stride=2)
     assert not [lab for lab in labels if lab.task == "push_red"]  # episode 1 starts pressed
-
-
-def test_quantize_uses_eight_inner_bins_plus_outer_bins():
-    ref = np.array([[0.0], [8.0]])
-    bins = quantize(np.array([[-1.0], [0.0], [0.99], [1.0], [7.99], [8.0], [9.0]]), ref.min(0), ref.max(0))
-    assert bins.ravel().tolist() == [0, 1, 1, 2, 8, 8, 9]
-    assert quantize(ref).ravel().tolist() == [1, 8]  # own min/max: no outer bins occupied
-
-
-def test_coverage_counts_unique_cells():
-    x = np.array([[0.0, 0.0], [0.01, 0.0], [1.0, 1.0], [0.5, 1.0]])
-    assert coverage_cells(x) == 3  # the first two share a cell
-    assert coverage_cells(x, low=np.zeros(2), high=np.full(2, 0.5)) == 3  # (1,1) falls in the "above" bins
 
 
 def test_bad_shapes_are_rejected():

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from lerobot_play.coverage import coverage_curve
+from lerobot_play.analysis.coverage import coverage_curve
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.writer import PlayDatasetWriter
 from lerobot_play.scripts.coverage import main

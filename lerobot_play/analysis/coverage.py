@@ -6,17 +6,13 @@ the min and one above the max. A frame is one cell of the 10^11 grid; coverage i
 cells occupied. :func:`coverage_curve` counts them cumulatively over hours of data, human first, then each
 other source on top, and gives the new cells per hour of each source.
 
-Pure numpy; :func:`load_env_states` reads the arrays from LeRobotDatasets through their Arrow table.
-
-Command line (prints a JSON report)::
-
-    python -m lerobot_play.coverage --human=data/human_play --other cloned=data/cloned/dataset \\
-        --other random=data/random/dataset
+The metric is pure numpy. :func:`load_sources` reads the env states of LeRobotDatasets (split by their
+per-frame ``source`` column) through their Arrow table, and :func:`coverage_report` writes the figure and
+the JSON report that ``lerobot-play coverage`` and the pipeline's coverage stage produce.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,6 +29,8 @@ FRAMES_PER_HOUR = 3600 * F.FPS
 """Frames in one hour of play at ``features.FPS``."""
 CURVE_POINTS = 20
 """Points of the cumulative curve per source."""
+HUMAN = "human"
+"""The source whose min/max define the bins and whose curve comes first."""
 
 
 @dataclass(frozen=True)
@@ -82,6 +80,12 @@ class Quantizer:
 def count_cells(cells: np.ndarray) -> int:
     """Number of unique cells among ``cells`` (N,)."""
     return int(np.unique(np.asarray(cells)).size)
+
+
+def coverage_cells(env_states: np.ndarray, reference: np.ndarray | None = None) -> int:
+    """Unique cells that ``env_states`` (N, D) occupies, with bins from ``reference`` (default: itself)."""
+    quantizer = Quantizer.from_reference(env_states if reference is None else reference)
+    return count_cells(quantizer.cells(env_states))
 
 
 def cumulative_counts(cells: np.ndarray, at: np.ndarray) -> np.ndarray:
@@ -162,18 +166,6 @@ def _curve(name: str, cells: np.ndarray, start: int, points: int) -> SourceCover
     return SourceCoverage(name, at / FRAMES_PER_HOUR, counts, new, new / hours if hours > 0 else 0.0)
 
 
-def load_env_states(root: str | Path, source: str | None = None) -> np.ndarray:
-    """(N, 11) environment states of a LeRobotDataset (optionally only frames of one ``source``)."""
-    from lerobot_play.rollout.columns import read_columns
-
-    keys = (F.OBS_ENV_STATE,) + ((F.SOURCE_KEY,) if source is not None else ())
-    cols = read_columns(root, keys)
-    states = cols[F.OBS_ENV_STATE].astype(np.float64)
-    if source is not None:
-        states = states[cols[F.SOURCE_KEY].astype(str) == source]
-    return states
-
-
 def _as_states(env_states: np.ndarray, name: str) -> np.ndarray:
     x = np.asarray(env_states, dtype=np.float64)
     if x.ndim != 2:
@@ -183,21 +175,81 @@ def _as_states(env_states: np.ndarray, name: str) -> np.ndarray:
     return x
 
 
-def main(argv: list[str] | None = None) -> None:
-    """Print the coverage report of a human dataset and other sources as JSON."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--human", required=True, help="human play dataset root")
-    parser.add_argument("--other", action="append", default=[], help="NAME=ROOT of another source")
-    args = parser.parse_args(argv)
-    others = {}
-    for item in args.other:
-        name, sep, root = item.partition("=")
-        if not sep:
-            parser.error(f"--other={item!r}: expected NAME=ROOT")
-        others[name] = load_env_states(root)
-    curves = coverage_curve(load_env_states(args.human, source="human"), others)
-    print(json.dumps([c.to_dict() for c in curves], indent=1))
+def _label(root: Path, source: str, duplicates: bool) -> str:
+    name = root.parent.name if root.name == "dataset" else root.name
+    return f"{source} ({name})" if duplicates else source
 
 
-if __name__ == "__main__":
-    main()
+def load_sources(roots: list[Path]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """(human env states, label -> env states of every other source) from the datasets at ``roots``.
+
+    Frames are split by their ``source`` column. The human frames come from the first dataset that has
+    any: later datasets' human frames are the same play (e.g. in a merged human + cloned dataset) and are
+    not counted twice. A source found in several datasets is labelled ``source (dataset name)``.
+
+    Raises:
+        ValueError: when no dataset has human frames, naming the datasets.
+    """
+    from lerobot_play.rollout.columns import read_columns
+
+    human, parts = None, []
+    for root in roots:
+        cols = read_columns(root, (F.OBS_ENV_STATE, F.SOURCE_KEY))
+        states, sources = cols[F.OBS_ENV_STATE].astype(np.float64), cols[F.SOURCE_KEY].astype(str)
+        for source in dict.fromkeys(sources.tolist()):  # first-appearance order
+            picked = states[sources == source]
+            if source == HUMAN:
+                human = picked if human is None else human
+            else:
+                parts.append((root, source, picked))
+    if human is None:
+        raise ValueError(
+            f"datasets {[str(r) for r in roots]}: no frame has source 'human' (the bin reference)"
+        )
+    counts: dict[str, int] = {}
+    for _, source, _ in parts:
+        counts[source] = counts.get(source, 0) + 1
+    return human, {_label(root, s, counts[s] > 1): x for root, s, x in parts}
+
+
+def rate_path(png: Path) -> Path:
+    """Where :func:`coverage_report` draws the new-cells-per-hour bars next to the curves at ``png``."""
+    return png.with_name(png.stem + "_rate.png")
+
+
+def coverage_report(roots: list[Path], png: Path, json_path: Path) -> list[dict]:
+    """Coverage curves of the datasets at ``roots``, split by source: PNG (+ ``_rate.png``) and JSON.
+
+    Returns:
+        The curves as JSON dicts (:meth:`SourceCoverage.to_dict`).
+    """
+    from lerobot_play.analysis.plots import Series, bar_chart, line_chart
+
+    human, other_states = load_sources([Path(r) for r in roots])
+    curves = [c.to_dict() for c in coverage_curve(human, other_states)]
+    png, json_path = Path(png), Path(json_path)
+    png.parent.mkdir(parents=True, exist_ok=True)
+    series = [Series(c["source"], c["hours"], [float(v) for v in c["cells"]]) for c in curves]
+    line_chart(
+        series, png, "State-space coverage of play", "hours of play (h)", "unique env-state cells (count)"
+    )
+    rates = [(c["source"], c["new_cells_per_hour"]) for c in curves]
+    bar_chart(
+        rates, rate_path(png), "New env-state cells per hour of each source", "new cells per hour (1/h)"
+    )
+    json_path.write_text(json.dumps(curves, indent=1))
+    return curves
+
+
+def format_table(curves: list[dict]) -> str:
+    """Markdown table: source, hours, cells at its end, new cells, new cells per hour."""
+    rows = [
+        "| source | hours | cells (cumulative) | new cells | new cells / hour |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for c in curves:
+        hours = c["hours"][-1] - c["hours"][0] if c["source"] != HUMAN else c["hours"][-1]
+        rows.append(
+            f"| {c['source']} | {hours:.3f} | {c['cells'][-1]} | {c['new_cells']} | {c['new_cells_per_hour']:.1f} |"
+        )
+    return "\n".join(rows) + "\n"

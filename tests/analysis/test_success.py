@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from lerobot_play.eval_report import (
+from lerobot_play.analysis.success import (
     TaskResult,
     binomial_interval,
     clopper_pearson_interval,

@@ -1,4 +1,4 @@
-"""Per-task success report of a stock ``lerobot-eval`` run: a markdown table and a bar chart (PNG).
+"""Success statistics of stock ``lerobot-eval`` runs: per-task counts, intervals, averages, tables, charts.
 
 ``lerobot-eval`` writes ``eval_info.json`` as ``{"per_task": [{"task_group", "task_id", "metrics":
 {"successes": [bool per episode], ...}}], "per_group": {...}, "overall": {...}}``. This module turns it
@@ -16,20 +16,29 @@ into success vs. the swept value.
 
 Intervals: ``"wilson"`` (Wilson score; default) or ``"clopper_pearson"`` (exact, conservative), both
 computed here from the standard library (no SciPy).
+
+A model's score is :func:`task_average` (the mean of its per-task success rates); over several seeds,
+:func:`seed_summary` gives the mean and the sample standard deviation of the scores. The pipeline's
+analyses (:mod:`lerobot_play.pipeline.results`) and ``lerobot-play eval-report`` both use these.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import statistics
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from statistics import NormalDist
 
+from lerobot_play.analysis.plots import interval_bar_chart
+
 INTERVALS = ("wilson", "clopper_pearson")
 """Binomial confidence intervals the report can use."""
 
+_METHOD_LABELS = {"wilson": "Wilson", "clopper_pearson": "Clopper-Pearson"}
+"""How the tables and charts name each interval."""
 _BISECTION_STEPS = 60
 """Bisection steps for a Clopper-Pearson bound (2^-60: far below float resolution of a percentage)."""
 
@@ -57,6 +66,33 @@ class TaskResult:
     def subtask_rate(self) -> float:
         """Share of the chain's subtasks completed, in [0, 1] (chains only)."""
         return self.subtasks_done / (self.episodes * self.chain_length) if self.chain_length else 0.0
+
+
+def task_average(results: Sequence[TaskResult]) -> float:
+    """Mean of the per-task success rates, in [0, 1] (every task weighs the same).
+
+    Raises:
+        ValueError: for no results.
+    """
+    if not results:
+        raise ValueError("task_average: expected at least one task result")
+    return sum(r.rate for r in results) / len(results)
+
+
+def pooled_counts(results: Sequence[TaskResult]) -> tuple[int, int]:
+    """(successes, episodes) summed over ``results``."""
+    return sum(r.successes for r in results), sum(r.episodes for r in results)
+
+
+def seed_summary(scores: Sequence[float]) -> tuple[float, float]:
+    """Mean and sample standard deviation (0 for one seed) of per-seed scores.
+
+    Raises:
+        ValueError: for no scores.
+    """
+    if not scores:
+        raise ValueError("seed_summary: expected at least one score")
+    return statistics.fmean(scores), statistics.stdev(scores) if len(scores) > 1 else 0.0
 
 
 def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
@@ -193,6 +229,15 @@ def markdown_report(results: Sequence[TaskResult], method: str = "wilson", confi
     return text + (_chain_table(chains, method, confidence) if chains else "")
 
 
+def _task_row(r: TaskResult, method: str, confidence: float) -> str:
+    """``| name | id | episodes | successes | success % | [interval] |`` of one task."""
+    lo, hi = binomial_interval(r.successes, r.episodes, method, confidence)
+    return (
+        f"| {r.name} | {r.task_id} | {r.episodes} | {r.successes} | {100 * r.rate:.1f} | "
+        f"[{100 * lo:.1f}, {100 * hi:.1f}] |"
+    )
+
+
 def _chain_table(results: Sequence[TaskResult], method: str, confidence: float) -> str:
     rows = [
         "",
@@ -200,12 +245,7 @@ def _chain_table(results: Sequence[TaskResult], method: str, confidence: float) 
         "subtasks done % |",
         "|---|---:|---:|---:|---:|---|---:|",
     ]
-    for r in results:
-        lo, hi = binomial_interval(r.successes, r.episodes, method, confidence)
-        rows.append(
-            f"| {r.name} | {r.task_id} | {r.episodes} | {r.successes} | {100 * r.rate:.1f} | "
-            f"[{100 * lo:.1f}, {100 * hi:.1f}] | {100 * r.subtask_rate:.1f} |"
-        )
+    rows += [f"{_task_row(r, method, confidence)} {100 * r.subtask_rate:.1f} |" for r in results]
     rows += [
         "",
         "Chains: success = every subtask done in order; subtasks done % = completed subtasks / (episodes x N) "
@@ -216,23 +256,15 @@ def _chain_table(results: Sequence[TaskResult], method: str, confidence: float) 
 
 def _single_table(results: Sequence[TaskResult], method: str, confidence: float) -> str:
     pct = round(100 * confidence)
-    label = (
-        {"wilson": "Wilson", "clopper_pearson": "Clopper-Pearson"}[method] if method in INTERVALS else method
-    )
+    label = _METHOD_LABELS.get(method, method)
     rows = [
         f"| task | id | episodes | successes | success % | {pct}% interval ({label}) |",
         "|---|---:|---:|---:|---:|---|",
     ]
-    for r in results:
-        lo, hi = binomial_interval(r.successes, r.episodes, method, confidence)
-        rows.append(
-            f"| {r.name} | {r.task_id} | {r.episodes} | {r.successes} | {100 * r.rate:.1f} | "
-            f"[{100 * lo:.1f}, {100 * hi:.1f}] |"
-        )
-    episodes = sum(r.episodes for r in results)
-    successes = sum(r.successes for r in results)
+    rows += [_task_row(r, method, confidence) for r in results]
+    successes, episodes = pooled_counts(results)
     lo, hi = binomial_interval(successes, episodes, method, confidence)
-    mean = 100 * sum(r.rate for r in results) / len(results)
+    mean = 100 * task_average(results)
     rows.append(
         f"| **{len(results)}-task average** | | {episodes} | {successes} | **{mean:.1f}** | "
         f"[{100 * lo:.1f}, {100 * hi:.1f}] (pooled) |"
@@ -269,18 +301,14 @@ def write_report(
         (r.name, r.rate, *binomial_interval(r.successes, r.episodes, method, confidence)) for r in results
     ]
     averaged = [r for r in results if not r.chain_length] or list(results)
-    average = sum(r.rate for r in averaged) / len(averaged)
-    title = f"success per task, {round(100 * confidence)}% {method} intervals; dashed: {len(averaged)}-task average"
-    draw_bar_chart(bars, average, png_path, title=title)
+    title = f"Success per task, {_interval_words(method, confidence)}"
+    average, average_label = task_average(averaged), f"{len(averaged)}-task average"
+    interval_bar_chart(bars, png_path, title, average=average, average_label=average_label)
     return md_path, png_path
 
 
-# ---- bar chart (Pillow: matplotlib is not a dependency of the venv) -------------------------------------
-_PLOT_HEIGHT = 300  # px: height of the 0-100 % axis
-_BAR_SLOT = 34  # px: horizontal space per task
-_MARGIN_LEFT, _MARGIN_RIGHT, _MARGIN_TOP = 48, 16, 36  # px
-_LABEL_SPACE = 130  # px: room below the axis for the rotated task names
-_BAR_COLOR, _ERR_COLOR, _GRID_COLOR, _AVG_COLOR = (76, 114, 176), (20, 20, 20), (225, 225, 225), (200, 60, 40)
+def _interval_words(method: str, confidence: float) -> str:
+    return f"{round(100 * confidence)} % {_METHOD_LABELS.get(method, method)} intervals"
 
 
 def write_sweep_report(
@@ -308,8 +336,8 @@ def write_sweep_report(
         results = [r for r in load_eval_info(path) if not r.chain_length]
         if not results:
             raise ValueError(f"{path}: no single-task results to sweep over")
-        mean = sum(r.rate for r in results) / len(results)
-        n, k = sum(r.episodes for r in results), sum(r.successes for r in results)
+        mean = task_average(results)
+        k, n = pooled_counts(results)
         lo, hi = binomial_interval(k, n, method, confidence)
         rows.append(
             f"| {value:g} | {len(results)} | {n} | {k} | {100 * mean:.1f} | [{100 * lo:.1f}, {100 * hi:.1f}] |"
@@ -326,49 +354,6 @@ def write_sweep_report(
     ]
     sources = ["", *(f"- {v:g}: `{p}`" for v, p in zip(values, eval_infos, strict=True))]
     md_path.write_text("\n".join(header + rows + sources) + "\n")
-    draw_bar_chart(bars, None, png_path, title=f"task-average success vs {label}, {pct}% {method} intervals")
+    title = f"Task-average success vs {label}, {_interval_words(method, confidence)}"
+    interval_bar_chart(bars, png_path, title, ylabel="task-average success (%)", xlabel=label)
     return md_path, png_path
-
-
-def draw_bar_chart(
-    bars: Sequence[tuple[str, float, float, float]], average: float | None, path: Path, title: str = ""
-) -> None:
-    """Draw (name, rate, low, high) bars (fractions in [0, 1]) with error bars to a PNG at ``path``
-    (and a dashed line at ``average`` unless it is None)."""
-    from PIL import Image, ImageDraw, ImageFont
-
-    font = ImageFont.load_default()
-    title_width = int(ImageDraw.Draw(Image.new("RGB", (1, 1))).textlength(title, font=font))
-    width = max(_MARGIN_LEFT + _BAR_SLOT * len(bars), _MARGIN_LEFT + title_width) + _MARGIN_RIGHT
-    height = _MARGIN_TOP + _PLOT_HEIGHT + _LABEL_SPACE
-    image = Image.new("RGB", (width, height), "white")
-    draw = ImageDraw.Draw(image)
-    bottom = _MARGIN_TOP + _PLOT_HEIGHT
-
-    def y_of(fraction: float) -> float:
-        return bottom - fraction * _PLOT_HEIGHT
-
-    for tick in range(0, 101, 20):
-        y = y_of(tick / 100)
-        draw.line([(_MARGIN_LEFT, y), (width - _MARGIN_RIGHT, y)], fill=_GRID_COLOR)
-        draw.text((4, y - 6), f"{tick}%", fill="black", font=font)
-    draw.text((_MARGIN_LEFT, 8), title, fill="black", font=font)
-    for i, (name, rate, low, high) in enumerate(bars):
-        left = _MARGIN_LEFT + i * _BAR_SLOT + 6
-        right = left + _BAR_SLOT - 12
-        centre = (left + right) / 2
-        if rate > 0:
-            draw.rectangle([left, y_of(rate), right, bottom], fill=_BAR_COLOR)
-        draw.line([(centre, y_of(high)), (centre, y_of(low))], fill=_ERR_COLOR, width=2)
-        for y in (y_of(high), y_of(low)):
-            draw.line([(centre - 5, y), (centre + 5, y)], fill=_ERR_COLOR, width=2)
-        label = Image.new("RGB", (_LABEL_SPACE - 8, 14), "white")
-        ImageDraw.Draw(label).text((0, 1), name, fill="black", font=font)
-        rotated = label.rotate(90, expand=True)
-        image.paste(rotated, (int(centre - rotated.width / 2), bottom + 6))
-    for x in range(_MARGIN_LEFT, width - _MARGIN_RIGHT, 10) if average is not None else ():
-        y_avg = y_of(average)
-        draw.line([(x, y_avg), (min(x + 5, width - _MARGIN_RIGHT), y_avg)], fill=_AVG_COLOR, width=2)
-    draw.line([(_MARGIN_LEFT, _MARGIN_TOP), (_MARGIN_LEFT, bottom)], fill="black")
-    draw.line([(_MARGIN_LEFT, bottom), (width - _MARGIN_RIGHT, bottom)], fill="black")
-    image.save(path, format="PNG")
