@@ -85,7 +85,7 @@ def eval_report(stage: Stage, runner: Runner) -> None:
 
 def coverage(stage: Stage, runner: Runner) -> None:
     """The coverage analysis (same code as ``lerobot-play coverage``) over human + every generated run."""
-    from lerobot_play.scripts.coverage import coverage_report
+    from lerobot_play.analysis.coverage import coverage_report
 
     roots = [runner.by_name["record"].output] + [runner.by_name[d].output / "dataset" for d in stage.deps[1:]]
     coverage_report(roots, stage.output.with_suffix(".png"), stage.output)

@@ -155,7 +155,7 @@ def _variant_lines(success: dict, coverage: list[dict]) -> list[str]:
 
 def write_report(runner: Runner, output: Path) -> None:
     """Write ``report.md`` for the run of ``runner``."""
-    from lerobot_play.scripts.coverage import format_table
+    from lerobot_play.analysis.coverage import format_table
 
     cfg, out = runner.cfg, runner.out
     success = json.loads((out / "analyses" / "success.json").read_text())
