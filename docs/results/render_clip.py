@@ -13,7 +13,7 @@ import torch
 
 from lerobot_play.datasets.labeling import count_events, hindsight_labels
 from lerobot_play.envs.playroom.env import PlayroomEnv
-from lerobot_play.policies.play_bc.actor import PlayBCActor
+from lerobot_play.rollout.actors import PolicyActor
 from lerobot_play.rollout.initial_states import HumanStartStates
 
 ckpt, human, out = sys.argv[1:4]
@@ -24,7 +24,7 @@ torch.set_num_threads(1)
 steps = int(seconds * 30)
 env = PlayroomEnv(max_episode_steps=steps + 10, render_size=(120, 160), terminate_on_success=False)
 HumanStartStates.from_dataset(human).reset(env, episode_seed=seed)
-actor = PlayBCActor.from_pretrained(ckpt)
+actor = PolicyActor(ckpt, types=("play_bc",))
 actor.reset()
 obs = env._observe()
 frames, states = [], []

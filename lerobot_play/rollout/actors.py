@@ -2,7 +2,8 @@
 
 An actor has ``reset(batch_size, seed)`` (new wave: fresh recurrent state, reseeded sampling) and
 ``act(state (n, 8), env_state (n, 11)) -> (n, 8) float32`` (one batched call per control step).
-Actors are built inside the worker process from a picklable :class:`ActorSpec`.
+Rollout workers build them from a picklable :class:`ActorSpec`; :class:`PolicyActor` is also the
+project's Python API for acting with any checkpoint (Play-BC, LMP, GCBC) on numpy observations.
 """
 
 from __future__ import annotations
@@ -34,7 +35,8 @@ class ActorSpec:
     def build(self):
         """The actor this spec describes."""
         if self.kind == "policy":
-            return PolicyActor(self.policy_path, self.temperature)
+            overrides = {} if self.temperature is None else {"temperature": self.temperature}
+            return PolicyActor(self.policy_path, **overrides)
         if self.kind == "random":
             s = {k: np.asarray(v, dtype=np.float64) for k, v in self.action_stats.items()}
             return RandomActor(mean=s["mean"], std=s["std"], low=s["min"], high=s["max"])
@@ -42,19 +44,36 @@ class ActorSpec:
 
 
 class PolicyActor:
-    """A LeRobot policy checkpoint (e.g. Play-BC) with its saved pre/post-processors, on CPU.
+    """A LeRobot policy checkpoint with its saved pre/post-processors, acting on numpy batches.
+
+    The one way to act with a checkpoint outside ``lerobot-eval``: cloned play builds it from an
+    :class:`ActorSpec`, and scripts and experiments construct it directly. Each :meth:`act` runs what
+    ``lerobot-eval`` runs for one step (preprocessor -> ``select_action`` -> postprocessor) on a batch of
+    ``n`` envs; the policy keeps its recurrent state (and plan) between calls.
 
     Args:
         path: the ``pretrained_model`` directory written by ``lerobot-train`` or ``save_pretrained``
             (``config.json``, ``model.safetensors``, ``policy_{pre,post}processor.json``).
-        temperature: overrides the config's sampling ``temperature`` when given.
+        device: the torch device to act on.
+        types: the policy types accepted (e.g. ``("lmp", "gcbc")``); None accepts any registered type.
+        **overrides: config fields to set before the model is built, e.g. ``temperature=0.5``,
+            ``action_selection="mode"`` (Play-BC, LMP, GCBC) or ``plan_selection="mean"`` (LMP); the
+            config re-validates itself with them.
 
     Raises:
         FileNotFoundError: if ``path`` has no ``config.json``.
-        ValueError: if ``temperature`` is given for a policy without one, or is not > 0.
+        ValueError: if the checkpoint's type is not in ``types``, an override names a field the policy's
+            config does not have, or ``temperature`` is not > 0.
     """
 
-    def __init__(self, path: str | Path, temperature: float | None = None):
+    def __init__(
+        self,
+        path: str | Path,
+        *,
+        device: str = "cpu",
+        types: tuple[str, ...] | None = None,
+        **overrides: object,
+    ):
         import torch
         from lerobot.configs.policies import PreTrainedConfig
         from lerobot.policies.factory import get_policy_class, make_pre_post_processors
@@ -65,29 +84,67 @@ class PolicyActor:
         if not (path / "config.json").is_file():
             raise FileNotFoundError(f"policy.path={path}: no config.json (expected a pretrained_model dir)")
         config = PreTrainedConfig.from_pretrained(path)
-        config.device = "cpu"
-        if temperature is not None:
-            if not hasattr(config, "temperature"):
-                raise ValueError(f"temperature={temperature}: policy type {config.type!r} has no temperature")
-            if not temperature > 0:
-                raise ValueError(f"temperature: expected > 0, got {temperature!r}")
-            config.temperature = float(temperature)
+        if types is not None and config.type not in types:
+            raise ValueError(f"{path} holds a {config.type!r} policy; expected one of {list(types)}")
+        config.device = device
+        temperature = overrides.get("temperature")
+        if temperature is not None and not (isinstance(temperature, int | float) and temperature > 0):
+            raise ValueError(f"temperature: expected > 0, got {temperature!r}")
+        for name, value in overrides.items():
+            if not hasattr(config, name):
+                raise ValueError(f"{name}={value!r}: policy type {config.type!r} has no {name}")
+            setattr(config, name, float(value) if name == "temperature" else value)
+        if overrides:
+            config.__post_init__()  # re-validate the config with the overrides
         self.policy = get_policy_class(config.type).from_pretrained(path, config=config)
         self.policy.eval()
         self.pre, self.post = make_pre_post_processors(
-            config, pretrained_path=str(path), preprocessor_overrides={"device_processor": {"device": "cpu"}}
+            config, pretrained_path=str(path), preprocessor_overrides={"device_processor": {"device": device}}
         )
         self._torch = torch
 
-    def reset(self, batch_size: int, seed: int) -> None:
-        """New wave: forget the recurrent state, reseed torch's sampling."""
-        self.policy.reset()
-        self._torch.manual_seed(seed)
+    def reset(self, batch_size: int | None = None, seed: int | None = None) -> None:
+        """New episodes in every env: forget the recurrent state; reseed torch's sampling if ``seed`` is given.
 
-    def act(self, state: np.ndarray, env_state: np.ndarray) -> np.ndarray:
-        """One batched policy call: (n, 8), (n, 11) -> (n, 8) float32 actions in env units."""
+        ``batch_size`` is part of the actor interface (the random actor's); the policy sizes its state on
+        the first :meth:`act`.
+        """
+        self.policy.reset()
+        if seed is not None:
+            self._torch.manual_seed(seed)
+
+    def reset_envs(self, done: np.ndarray) -> None:
+        """New episodes in the envs where ``done`` (n,) is True; the others keep their recurrent state.
+
+        Raises:
+            ValueError: for a policy type without per-env resets (only ``reset`` all of them).
+        """
+        if not hasattr(self.policy, "reset_envs"):
+            raise ValueError(f"policy type {self.policy.name!r} resets all envs at once; call reset()")
+        self.policy.reset_envs(self._torch.as_tensor(np.asarray(done, dtype=bool)))
+
+    def act_observation(self, obs: dict, goal: np.ndarray | None = None) -> np.ndarray:
+        """The action of one env observation (``agent_pos`` (8,), ``environment_state`` (11,) and, in a
+        goal-conditioned env, ``goal`` (11,)) as (8,) float32; ``goal`` replaces the observation's goal."""
+        if goal is None:
+            goal = obs.get(F.ENV_KEY_GOAL)
+        goals = None if goal is None else np.asarray(goal)[None]
+        return self.act(obs[F.ENV_KEY_STATE][None], obs[F.ENV_KEY_ENV_STATE][None], goals)[0]
+
+    def act(self, state: np.ndarray, env_state: np.ndarray, goal: np.ndarray | None = None) -> np.ndarray:
+        """One batched policy call: (n, 8), (n, 11) [, goal (n, 11)] -> (n, 8) float32 actions in env units.
+
+        Raises:
+            ValueError: for an input that is not an (n, D) batch, naming its key.
+        """
         torch = self._torch
-        batch = {F.OBS_STATE: torch.from_numpy(state), F.OBS_ENV_STATE: torch.from_numpy(env_state)}
+        inputs = {F.OBS_STATE: state, F.OBS_ENV_STATE: env_state}
+        if goal is not None:
+            inputs[F.OBS_GOAL] = goal
+        batch = {key: torch.as_tensor(np.asarray(x, dtype=np.float32)) for key, x in inputs.items()}
+        for key, value in batch.items():
+            if value.dim() != 2:
+                raise ValueError(f"{key!r} must be a (N, D) batch, got shape {tuple(value.shape)}")
         with torch.inference_mode():
             action = self.post(self.policy.select_action(self.pre(batch)))
         return action.numpy().astype(np.float32, copy=False)

@@ -182,12 +182,12 @@ def test_save_load_round_trip_gives_identical_actions(play_dataset, tmp_path):
 
 def test_actor_unrolls_a_checkpoint_in_many_envs(play_dataset, tmp_path):
     """The Python API for cloned play: numpy (N, D) in, real-unit (N, 8) actions out, per-env resets."""
-    from lerobot_play.policies.play_bc.actor import PlayBCActor
+    from lerobot_play.rollout.actors import PolicyActor
 
     policy, pre, post = build(play_dataset)
     for part in (policy, pre, post):
         part.save_pretrained(tmp_path)
-    actor = PlayBCActor.from_pretrained(tmp_path, action_selection="mode")
+    actor = PolicyActor(tmp_path, action_selection="mode")
     stats = play_dataset.meta.stats["action"]
     obs = _obs_seq(play_dataset, batch_size=5, steps=4)
     first = [actor.act(o[OBS_STATE].numpy(), o[OBS_ENV_STATE].numpy()) for o in obs]
@@ -197,7 +197,7 @@ def test_actor_unrolls_a_checkpoint_in_many_envs(play_dataset, tmp_path):
     actor.reset()
     again = [actor.act(o[OBS_STATE].numpy(), o[OBS_ENV_STATE].numpy()) for o in obs]
     assert all((a == b).all() for a, b in zip(first, again, strict=True))
-    actor.reset(done=[True, False, False, False, False])
+    actor.reset_envs(done=[True, False, False, False, False])
     assert (
         actor.policy._rnn_state[0][:, 0].abs().sum() == 0 and actor.policy._rnn_state[0][:, 1].abs().sum() > 0
     )
@@ -209,20 +209,20 @@ def test_actor_drives_real_playroom_envs(play_dataset, tmp_path):
     import gymnasium as gym
 
     import lerobot_play.envs  # noqa: F401  (registers the gym id)
-    from lerobot_play.policies.play_bc.actor import PlayBCActor
+    from lerobot_play.rollout.actors import PolicyActor
 
     env_id = "lerobot_play/Playroom-v0"
     assert env_id in gym.registry
     policy, pre, post = build(play_dataset)
     for part in (policy, pre, post):
         part.save_pretrained(tmp_path)
-    actor = PlayBCActor.from_pretrained(tmp_path)  # sampling, as for cloned play
+    actor = PolicyActor(tmp_path)  # sampling, as for cloned play
     envs = gym.vector.SyncVectorEnv([lambda: gym.make(env_id, render_mode=None) for _ in range(2)])
     obs, _ = envs.reset(seed=0)
     actor.reset()
     start = obs["environment_state"].copy()
     for _ in range(5):
         obs, _, terminated, truncated, _ = envs.step(actor.act(obs["agent_pos"], obs["environment_state"]))
-        actor.reset(terminated | truncated)
+        actor.reset_envs(terminated | truncated)
     assert obs["agent_pos"].shape == (2, 8) and start.shape == (2, 11)
     envs.close()

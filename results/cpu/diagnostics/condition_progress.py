@@ -28,12 +28,12 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from goal_checkpoint import load_goal_policy
-from goal_progress import policy_actor, random_actor, still_actor, task_progress
+from goal_progress import GOAL_TYPES, policy_actor, random_actor, still_actor, task_progress
 
 from lerobot_play.datasets import features as F  # noqa: N812
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
+from lerobot_play.rollout.actors import PolicyActor
 
 REFERENCES = {"random": random_actor, "still": still_actor}
 
@@ -48,7 +48,7 @@ def measure(name: str, checkpoint: str | None, std: np.ndarray, instances: int) 
     """Per-task (scene closed, arm closed, successes) of one actor: a checkpoint or a reference."""
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    actor = policy_actor(*load_goal_policy(Path(checkpoint))) if checkpoint else REFERENCES[name]
+    actor = policy_actor(PolicyActor(checkpoint, types=GOAL_TYPES)) if checkpoint else REFERENCES[name]
     suite, per_task = load_suite(), {}
     for task in TASK_NAMES:
         scene, arm, wins = task_progress(task, suite[task][:instances], actor, std)

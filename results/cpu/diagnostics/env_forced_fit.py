@@ -27,13 +27,14 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from goal_checkpoint import act, load_goal_policy
+from goal_progress import GOAL_TYPES
 from suite_rollout import rollout
 
 from lerobot_play.datasets import features as F  # noqa: N812
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
+from lerobot_play.rollout.actors import PolicyActor
 
 DIMS = {"x": [0], "y": [1], "z": [2], "fingers": [7]}
 
@@ -50,9 +51,9 @@ def _solver_run(task: str, inst, seed: int) -> tuple[list[dict], np.ndarray, np.
     return run.observations, run.actions, run.goal.astype(np.float32)
 
 
-def _policy_actions(policy, pre, post, observations: list[dict], goals: np.ndarray) -> np.ndarray:
+def _policy_actions(policy: PolicyActor, observations: list[dict], goals: np.ndarray) -> np.ndarray:
     policy.reset()
-    out = [act(policy, pre, post, obs, goal) for obs, goal in zip(observations[:-1], goals, strict=True)]
+    out = [policy.act_observation(obs, goal) for obs, goal in zip(observations[:-1], goals, strict=True)]
     return np.asarray(out, dtype=np.float32)
 
 
@@ -72,10 +73,9 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    policy, pre, post = load_goal_policy(args.checkpoint)
-    policy.config.action_selection = "mean"
-    if policy.config.type == "lmp":
-        policy.config.plan_selection = "mean"
+    policy = PolicyActor(args.checkpoint, types=GOAL_TYPES, action_selection="mean")
+    if policy.policy.config.type == "lmp":
+        policy.policy.config.plan_selection = "mean"
     suite = load_suite()
     header = " ".join(f"{d:>5s}" for d in DIMS)
     print(
@@ -93,8 +93,8 @@ def main() -> None:
                 [np.concatenate([o[F.ENV_KEY_STATE], o[F.ENV_KEY_ENV_STATE]]) for o in observations]
             )
             ahead = np.minimum(np.arange(n) + args.hindsight, n)
-            p_env = _policy_actions(policy, pre, post, observations, np.repeat(env_goal[None], n, axis=0))
-            p_hind = _policy_actions(policy, pre, post, observations, states[ahead].astype(np.float32))
+            p_env = _policy_actions(policy, observations, np.repeat(env_goal[None], n, axis=0))
+            p_hind = _policy_actions(policy, observations, states[ahead].astype(np.float32))
             half = n // 2
             for key, p, y in (
                 ("env1", p_env[:half], actions[:half]),

@@ -22,8 +22,6 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from goal_checkpoint import act as policy_act
-from goal_checkpoint import load_goal_policy
 from safetensors.torch import load_file
 from suite_rollout import rollout
 
@@ -31,8 +29,11 @@ from lerobot_play.datasets import features as F  # noqa: N812
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
+from lerobot_play.rollout.actors import PolicyActor
 
 MOVED_STD = 0.1
+GOAL_TYPES = ("lmp", "gcbc")
+"""The goal-conditioned policy types."""
 
 
 def _env_std(checkpoint: Path) -> np.ndarray:
@@ -70,12 +71,12 @@ def still_actor(task: str, seed: int, obs: dict):
     return lambda obs: np.zeros(F.ACTION_DIM, np.float32)
 
 
-def policy_actor(policy, pre, post):
+def policy_actor(actor: PolicyActor):
     """The actor factory of a loaded goal policy: reset per rollout, then ``lerobot-eval``'s step."""
 
     def make(task: str, seed: int, obs: dict):
-        policy.reset()
-        return lambda obs: policy_act(policy, pre, post, obs)
+        actor.reset()
+        return actor.act_observation
 
     return make
 
@@ -101,7 +102,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    policy, pre, post = load_goal_policy(args.checkpoint)
+    policy = PolicyActor(args.checkpoint, types=GOAL_TYPES)
     std = _env_std(args.checkpoint).astype(np.float64)
     suite = load_suite()
 
@@ -111,7 +112,7 @@ def main() -> None:
         return solver.act
 
     actors = {
-        "policy": policy_actor(policy, pre, post),
+        "policy": policy_actor(policy),
         "scripted solver": solver_actor,
         "random": random_actor,
         "still": still_actor,

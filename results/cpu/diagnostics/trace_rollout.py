@@ -14,11 +14,12 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from goal_checkpoint import act, load_goal_policy
+from goal_progress import GOAL_TYPES
 from suite_rollout import STEPS, rollout
 
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.suite import load_suite
+from lerobot_play.rollout.actors import PolicyActor
 
 EVERY = 12
 
@@ -31,7 +32,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    policy, pre, post = load_goal_policy(args.checkpoint)
+    policy = PolicyActor(args.checkpoint, types=GOAL_TYPES)
     instance = load_suite()[args.task][args.instance]
     np.set_printoptions(precision=3, suppress=True, linewidth=200)
 
@@ -42,7 +43,7 @@ def main() -> None:
 
     def policy_actor(obs):
         policy.reset()
-        return lambda o: act(policy, pre, post, o)
+        return policy.act_observation
 
     for name, actor in (("solver", solver_actor), ("policy", policy_actor)):
         run = rollout(args.task, instance, actor)

@@ -10,11 +10,12 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "diagnostics"))
-from goal_checkpoint import act, load_goal_policy  # noqa: E402
+from goal_progress import GOAL_TYPES  # noqa: E402
 from suite_rollout import rollout  # noqa: E402
 
 from lerobot_play.envs.playroom.suite import load_suite  # noqa: E402
 from lerobot_play.envs.playroom.tasks import TASK_NAMES  # noqa: E402
+from lerobot_play.rollout.actors import PolicyActor  # noqa: E402
 
 INSTANCES = 5
 
@@ -22,14 +23,13 @@ INSTANCES = 5
 def main() -> None:
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    policy, pre, post = load_goal_policy(Path(sys.argv[1]))
-    if len(sys.argv) > 2:
-        policy.config.action_selection = sys.argv[2]
+    overrides = {"action_selection": sys.argv[2]} if len(sys.argv) > 2 else {}
+    policy = PolicyActor(sys.argv[1], types=GOAL_TYPES, **overrides)
     suite, total = load_suite(), 0
 
     def make(obs):
         policy.reset()
-        return lambda o: act(policy, pre, post, o)
+        return policy.act_observation
 
     for task in TASK_NAMES:
         wins = sum(rollout(task, inst, make).success_at is not None for inst in suite[task][:INSTANCES])
