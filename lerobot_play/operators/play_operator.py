@@ -14,6 +14,10 @@ Usage::
     op = PlayOperator(seed=0)
     op.reset(agent_pos, environment_state)
     action = op.act(agent_pos, environment_state)   # every step; op.new_behaviour marks boundaries
+
+``on_behaviour_end`` (a callable taking a :class:`BehaviourEnd`) sees every behaviour as it ends: what
+ran, which tasks it achieved, how long it took against its budget, the scene at its end. It observes only:
+the operator acts the same with or without it.
 """
 
 from __future__ import annotations
@@ -99,6 +103,34 @@ class OperatorContext:
 Behaviour = Callable[[OperatorContext], Iterator[np.ndarray]]
 
 
+@dataclass(frozen=True)
+class BehaviourEnd:
+    """One finished behaviour, as :attr:`PlayOperator.on_behaviour_end` receives it.
+
+    Attributes:
+        name: the behaviour (a task, a free-play or skill behaviour, ``rest``, ``tidy_*``).
+        is_task: whether it was an attempt at a Playroom task.
+        achieved: the tasks achieved from its start to its end (any task, not only the attempted one).
+        steps: control steps it ran.
+        budget: its step budget; ``steps > budget`` means it was cut off there.
+        abandoned: whether it ended as a chosen early stop (a partial attempt, maybe retried).
+        scene: the scene at its end.
+    """
+
+    name: str
+    is_task: bool
+    achieved: frozenset[str]
+    steps: int
+    budget: int
+    abandoned: bool
+    scene: SceneState
+
+    @property
+    def at_budget(self) -> bool:
+        """Whether it ran out of its step budget."""
+        return self.steps > self.budget
+
+
 @dataclass
 class _Option:
     name: str
@@ -114,10 +146,13 @@ class PlayOperator:
     Args:
         seed: the random seed (behaviour choice, parameters, tremor).
         free_play_weight: multiplier on the weights of free (non-task) behaviours.
+        on_behaviour_end: see the attribute.
     """
 
     seed: int = 0
     free_play_weight: float = 1.0
+    on_behaviour_end: Callable[[BehaviourEnd], None] | None = field(default=None, repr=False, compare=False)
+    """Called with a :class:`BehaviourEnd` as each behaviour ends (observation only; None: not called)."""
     behaviour: str = "idle"
     """The name of the behaviour in progress: a task, a free-play or skill behaviour, ``rest``, ``tidy_*``,
     or ``idle`` before the first one (and after a reset)."""
@@ -217,6 +252,18 @@ class PlayOperator:
     def _finish(self, abandoned: bool) -> None:
         self._gen = None
         done = self._seen_now.union(achieved_tasks(self._behaviour_start, self.ctx.scene))
+        if self.on_behaviour_end is not None and self._last is not None:
+            last = self._last
+            end = BehaviourEnd(
+                last.name,
+                last.is_task,
+                frozenset(done),
+                self._steps_in_behaviour,
+                self._budget,
+                abandoned,
+                self.ctx.scene,
+            )
+            self.on_behaviour_end(end)
         self.seen.update(done)
         if self._last is not None and self._last.is_task:
             if done:

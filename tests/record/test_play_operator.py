@@ -17,16 +17,16 @@ from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.envs.playroom.solvers import make_solver
 from lerobot_play.envs.playroom.solvers.common import holding
 from lerobot_play.envs.playroom.state import SceneState
-from lerobot_play.envs.playroom.tasks import achieved_tasks
+from lerobot_play.envs.playroom.tasks import TASK_NAMES, achieved_tasks
 from lerobot_play.operators import skills
 from lerobot_play.operators.attempts import attempt
 from lerobot_play.operators.play_operator import PlayOperator
 
 
-def _roll(seed: int, steps: int) -> np.ndarray:
+def _roll(seed: int, steps: int, on_behaviour_end=None) -> np.ndarray:
     env = make_play_env()
     obs, _ = env.reset(seed=seed)
-    op = PlayOperator(seed=seed)
+    op = PlayOperator(seed=seed, on_behaviour_end=on_behaviour_end)
     op.reset(obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE])
     actions = []
     for _ in range(steps):
@@ -42,6 +42,15 @@ def test_same_seed_same_actions_and_within_bounds():
     assert not np.array_equal(a, c)
     assert a.dtype == np.float32 and a.shape == (240, F.ACTION_DIM)
     assert (a >= F.ACTION_LOW).all() and (a <= F.ACTION_HIGH).all()
+
+
+def test_behaviour_end_callback_sees_every_behaviour_and_changes_nothing():
+    ends = []
+    np.testing.assert_array_equal(_roll(5, 900, on_behaviour_end=ends.append), _roll(5, 900))
+    assert len(ends) >= 2 and sum(e.steps for e in ends) <= 900
+    for end in ends:
+        assert end.name and end.steps >= 1 and end.budget >= 1 and end.achieved <= set(TASK_NAMES)
+        assert isinstance(end.scene, SceneState) and end.at_budget == (end.steps > end.budget)
 
 
 def test_motion_is_smooth_not_bang_bang():
