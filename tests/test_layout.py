@@ -31,3 +31,32 @@ LIBRARY = sorted(
 def test_library_modules_do_not_import_the_cli(path):
     bad = sorted(m for m in imported_modules(path) if m.startswith(CLI_MODULES))
     assert not bad, f"{path.relative_to(PACKAGE.parent)} imports the command-line layer: {bad}"
+
+
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
+
+
+def _is_private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
+def private_uses(path: Path) -> list[str]:
+    """Private names (``_x``) of other objects that ``path`` imports or reads (``self._x`` is its own)."""
+    found = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("lerobot_play"):
+            names = node.module.split(".") + [alias.name for alias in node.names]
+            found += [f"line {node.lineno}: {name}" for name in names if _is_private(name)]
+        own = isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id == "self"
+        if isinstance(node, ast.Attribute) and _is_private(node.attr) and not own:
+            found.append(f"line {node.lineno}: .{node.attr}")
+    return found
+
+
+@pytest.mark.parametrize(
+    "path", sorted(EXPERIMENTS.rglob("*.py")), ids=lambda p: str(p.relative_to(EXPERIMENTS))
+)
+def test_experiments_use_only_public_names(path):
+    assert not private_uses(path), (
+        f"{path.relative_to(EXPERIMENTS.parent)} uses private names: {private_uses(path)}"
+    )

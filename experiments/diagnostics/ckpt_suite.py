@@ -1,21 +1,18 @@
 """Roll a gcbc/lmp checkpoint out on the suite with ``suite_rollout`` (not ``lerobot-eval``): the check that
 both give the same success count.
 
-    python ckpt_suite.py CHECKPOINT_DIR [sample|mode|mean]
+    python experiments/diagnostics/ckpt_suite.py CHECKPOINT_DIR [sample|mode|mean]
 """
 
 import sys
-from pathlib import Path
 
 import torch
+from goal_progress import GOAL_TYPES
+from suite_rollout import rollout
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "diagnostics"))
-from goal_progress import GOAL_TYPES  # noqa: E402
-from suite_rollout import rollout  # noqa: E402
-
-from lerobot_play.envs.playroom.suite import load_suite  # noqa: E402
-from lerobot_play.envs.playroom.tasks import TASK_NAMES  # noqa: E402
-from lerobot_play.rollout.actors import PolicyActor  # noqa: E402
+from lerobot_play.envs.playroom.suite import load_suite
+from lerobot_play.envs.playroom.tasks import TASK_NAMES
+from lerobot_play.rollout.actors import PolicyActor
 
 INSTANCES = 5
 

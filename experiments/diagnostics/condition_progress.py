@@ -13,7 +13,7 @@ Each model is measured in its own fresh worker process, so its numbers do not de
 which model ran before it. Prints one row per condition (mean +- std over seeds of the per-model means, and
 the successes) and writes the per-model, per-task numbers as JSON.
 
-    python results/cpu/diagnostics/condition_progress.py RUN_DIR [--instances 5] [--jobs 2] [--out FILE]
+    python experiments/diagnostics/condition_progress.py RUN_DIR [--instances 5] [--jobs 2] [--out FILE]
         [--conditions GLOB] [--no-references]
 """
 

@@ -15,7 +15,7 @@ The ``mlp`` goal is the state 1-63 frames later in the same episode (what a hind
 Inputs are z-scored and clipped at 10 like the policies' normalized inputs. Episodes are split 90/10 into
 train and held out (seed 0). Adam, no gradient clipping by default.
 
-    python results/cpu/diagnostics/decoder_probe.py DATASET_ROOT --model lstm --steps 1500 --lr 1e-3
+    python experiments/diagnostics/decoder_probe.py DATASET_ROOT --model lstm --steps 1500 --lr 1e-3
 """
 
 from __future__ import annotations

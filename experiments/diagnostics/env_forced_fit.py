@@ -17,7 +17,7 @@ goal the policy is given:
 High agreement with the ``hindsight`` goal and low with the ``env`` goal points at the goal horizon; low in
 both at the acting path or the data.
 
-    python results/cpu/diagnostics/env_forced_fit.py CHECKPOINT_DIR [--instances 2] [--hindsight 48]
+    python experiments/diagnostics/env_forced_fit.py CHECKPOINT_DIR [--instances 2] [--hindsight 48]
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ closed at the best step of the episode, ``1 - min_t gap_t / gap_0``; the same fo
 distance (m) to the goal's end-effector position (the full 19-D goal includes where the arm ends); and the
 success count.
 
-    python results/cpu/diagnostics/goal_progress.py CHECKPOINT_DIR [--instances 2]
+    python experiments/diagnostics/goal_progress.py CHECKPOINT_DIR [--instances 2]
 """
 
 from __future__ import annotations

@@ -3,23 +3,20 @@
 Episodes start from human frames (``HumanStartStates``, episode seeds 1000..1029); the task events are
 counted with the same hindsight labelling as ``lerobot-play play-stats``.
 
-    python mlp_clone.py HUMAN_DIR STEPS TEMPERATURE [nodelta]
+    python experiments/diagnostics/mlp_clone.py HUMAN_DIR STEPS TEMPERATURE [nodelta]
 """
 
 import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "diagnostics"))  # results/cpu/diagnostics
+import numpy as np
+import torch
+from mlp_closed_loop import MLPPolicy, train
 
-import numpy as np  # noqa: E402
-import torch  # noqa: E402
-from mlp_closed_loop import MLPPolicy, train  # noqa: E402
-
-from lerobot_play.datasets import features as F  # noqa: E402
-from lerobot_play.datasets.human_play import make_play_env  # noqa: E402
-from lerobot_play.datasets.labeling import count_events, hindsight_labels, load_play_arrays  # noqa: E402
-from lerobot_play.rollout.initial_states import HumanStartStates  # noqa: E402
+from lerobot_play.datasets import features as F
+from lerobot_play.datasets.human_play import make_play_env
+from lerobot_play.datasets.labeling import count_events, hindsight_labels, load_play_arrays
+from lerobot_play.rollout.initial_states import HumanStartStates
 
 root, steps, temperature = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
 nodelta = len(sys.argv) > 4

@@ -27,7 +27,7 @@ most probable bin). The rollout is :mod:`suite_rollout`'s: for each of the 18 ta
 the task's predicate. Printed: the training loss every 2,000 steps, then the success count per task and in
 all.
 
-    python results/cpu/diagnostics/mlp_closed_loop.py DATASET_DIR [DATASET_DIR ...] [--goal=hindsight|last|window|event] [--horizon=63]
+    python experiments/diagnostics/mlp_closed_loop.py DATASET_DIR [DATASET_DIR ...] [--goal=hindsight|last|window|event] [--horizon=63]
         [--goal_space=full|env] [--head=mse|gaussian|logistic] [--components=10] [--act=mean]
         [--steps=20000] [--instances=5] [--seed=0]
 """

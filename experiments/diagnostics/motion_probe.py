@@ -8,7 +8,7 @@ dimensions, the correlation of the predicted mixture mean with the recorded acti
 standard deviations. Also printed once: the held-out R^2 of linear least-squares fits of the normalized
 actions on ``s_t`` and on ``(s_t, s_t - s_{t-1})``.
 
-    python results/cpu/diagnostics/motion_probe.py DATASET_ROOT [--state-delta] [--lr 1e-3] [--clip 1]
+    python experiments/diagnostics/motion_probe.py DATASET_ROOT [--state-delta] [--lr 1e-3] [--clip 1]
 
 Without ``--state-delta`` this is GCBC's decoder as the paper builds it; with it, the ``state_delta_input``
 variant (delta into the core and, skipped, into the head; ``--no-head-skip``: into the core only). One

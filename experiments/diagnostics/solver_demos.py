@@ -13,7 +13,7 @@ solver's own, and after each step the solver's target mirror is set to the contr
 target, so the solver corrects the perturbation it sees. The data then shows recoveries from states just
 off the solver's path, which clean demonstrations never visit.
 
-    python results/cpu/diagnostics/solver_demos.py OUTPUT_DIR --per_task 30 [--position_noise 0.004]
+    python experiments/diagnostics/solver_demos.py OUTPUT_DIR --per_task 30 [--position_noise 0.004]
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ One held-out suite instance (default 0) of one task, instance start, 240 steps, 
 selection (sampling by default), torch seed 0. Printed for each: the goal, then every 12 steps the 19-D
 state (robot 8, environment 11) and the 8-D action, and the step of success if any.
 
-    python results/cpu/diagnostics/trace_rollout.py CHECKPOINT_DIR TASK [--instance 0]
+    python experiments/diagnostics/trace_rollout.py CHECKPOINT_DIR TASK [--instance 0]
 """
 
 from __future__ import annotations

@@ -4,22 +4,19 @@ Same training as ``mlp_closed_loop.py DEMOS --goal=last`` (seed 0, 20,000 steps)
 first K demonstrations: ``PlayroomEnv(task).reset(seed=episode_seed)`` restores the demonstration's start,
 the goal is its last state, 240 steps, success at the task's predicate.
 
-    python train_starts.py DEMOS_DIR [K]
+    python experiments/diagnostics/train_starts.py DEMOS_DIR [K]
 """
 
 import glob
 import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "diagnostics"))  # results/cpu/diagnostics
+import numpy as np
+import pandas as pd
+import torch
+from mlp_closed_loop import MLPPolicy, make_actor, train, training_arrays
 
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-import torch  # noqa: E402
-from mlp_closed_loop import MLPPolicy, make_actor, train, training_arrays  # noqa: E402
-
-from lerobot_play.envs.playroom.env import PlayroomEnv  # noqa: E402
-from lerobot_play.envs.playroom.tasks import TASK_NAMES  # noqa: E402
+from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.tasks import TASK_NAMES
 
 root = sys.argv[1]
 k = int(sys.argv[2]) if len(sys.argv) > 2 else 5

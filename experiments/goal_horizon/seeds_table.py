@@ -1,18 +1,19 @@
 """Markdown tables of 18-task success over seeds, from stock ``lerobot-eval`` JSON files.
 
-    python seeds_table.py NAME=EVAL_INFO[,EVAL_INFO...] [NAME=...]
+    python experiments/goal_horizon/seeds_table.py NAME=EVAL_INFO[,EVAL_INFO...] [NAME=...]
 
 Prints, per NAME: the seeds' 18-task success (mean +- sample std, and each seed's), then a per-task
 table (successes over all seeds' episodes). Uses the pipeline report's own reader
-(``lerobot_play.pipeline.results.model_result``).
+(``lerobot_play.pipeline.results.model_result``) and its statistics
+(``lerobot_play.analysis.success.seed_summary``).
 """
 
 from __future__ import annotations
 
-import statistics
 import sys
 from pathlib import Path
 
+from lerobot_play.analysis.success import seed_summary
 from lerobot_play.pipeline.results import model_result
 
 
@@ -24,13 +25,12 @@ def main(groups: list[str]) -> None:
     print("| model | seeds | 18-task success % (mean +- std) | per seed (successes / episodes) |")
     print("|---|---:|---:|---|")
     for name, models in results.items():
-        scores = [m["success"] for m in models]
-        std = statistics.stdev(scores) if len(scores) > 1 else 0.0
+        mean, std = seed_summary([m["success"] for m in models])
         per_seed = ", ".join(
             f"{sum(t['successes'] for t in m['tasks'].values())}/{sum(t['episodes'] for t in m['tasks'].values())}"
             for m in models
         )
-        print(f"| {name} | {len(models)} | {statistics.fmean(scores):.1f} +- {std:.1f} | {per_seed} |")
+        print(f"| {name} | {len(models)} | {mean:.1f} +- {std:.1f} | {per_seed} |")
     print()
     print("| task | " + " | ".join(results) + " |")
     print("|---|" + "---:|" * len(results))

@@ -1,6 +1,6 @@
 """How often scripted play is at the evaluation suite's start pose, and how often a task attempt starts there.
 
-``python home_share.py SEED MINUTES [--json=OUT]`` replays exactly what ``lerobot-play record --seed=SEED
+``python experiments/operator/home_share.py SEED MINUTES [--json=OUT]`` replays exactly what ``lerobot-play record --seed=SEED
 --minutes=MINUTES`` records (``record_play`` with the default operator, 60 s episodes, no execution noise)
 into a writer that keeps no frames, only the robot state, the operator's behaviour and its boundaries, and
 prints:

@@ -1,15 +1,18 @@
 """Print the before/after tables of docs/play_data.md ("Rests and tidy-ups") from the raw files here.
 
-``python table.py`` reads ``playstats_<setting>_s<S>.json`` (``lerobot-play play-stats --json``) and
-``home_<setting>_s<S>.json`` (``home_share.py``) for every setting and seed present.
+``python experiments/operator/rests_table.py [RECORD_DIR]`` reads ``playstats_<setting>_s<S>.json``
+(``lerobot-play play-stats --json``) and ``home_<setting>_s<S>.json`` (``home_share.py``) for every setting
+and seed present in RECORD_DIR (default: the record, ``results/cpu/extra/operator_v7/``).
 """
 
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
-HERE = Path(__file__).parent
+RECORD = Path(__file__).resolve().parents[2] / "results" / "cpu" / "extra" / "operator_v7"
+"""The raw files of the record these tables come from."""
 SETTINGS = {
     "v6": "v6",
     "v7": "**v7**",
@@ -21,23 +24,23 @@ SETTINGS = {
 """The settings: v7 as shipped is REST_PROB 0.25, TIDY_PROB 0.08, a 0.5-3 s pause; the others change that."""
 
 
-def rows():
+def rows(record: Path):
     for key, label in SETTINGS.items():
-        for path in sorted(HERE.glob(f"home_{key}_s*.json")):
+        for path in sorted(record.glob(f"home_{key}_s*.json")):
             seed = path.stem.rsplit("_s", 1)[1]
             home = json.loads(path.read_text())
-            (src,) = json.loads((HERE / f"playstats_{key}_s{seed}.json").read_text())["sources"]
+            (src,) = json.loads((record / f"playstats_{key}_s{seed}.json").read_text())["sources"]
             yield key, label, int(seed), home, src
 
 
-def main() -> None:
+def main(record: Path = RECORD) -> None:
     print(
         "| operator | seed | task events / min | tasks (of 18) | rarest task | coverage cells | frames near home "
         "| frames at home | task attempts | attempts starting at home | frames: rest / tidy |"
     )
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     means: dict[str, list] = {}
-    for _key, label, seed, home, src in rows():
+    for _key, label, seed, home, src in rows(record):
         share = home["frame_share"]
         row = (
             src["events_per_minute"],
@@ -74,4 +77,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else RECORD)

@@ -9,7 +9,7 @@ An episode also ends where the robot reset its scene (a stuck scene, or unstable
 keeps such a jump inside its episode, and hindsight windows across it would count task events that never
 happened: about 11 per 32-minute run here, with 6-8 stuck resets each.
 
-Usage: ``.venv/bin/python results/cpu/extra/stock_path/drive_stock_path.py DIR --minutes=32 --seed=0
+Usage: ``.venv/bin/python experiments/stock_path/drive_stock_path.py DIR --minutes=32 --seed=0
 [--stuck_reset=false]``
 """
 
