@@ -1,0 +1,9 @@
+# `pre-commit install` once, then every commit runs ruff's lint and format checks on the staged files.
+# The rev matches the ruff pin of the dev extra (pyproject.toml); `make lint` runs the same checks offline.
+repos:
+  - repo: https://github.com/astral-sh/ruff-pre-commit
+    rev: v0.17.7
+    hooks:
+      - id: ruff-check
+      - id: ruff-format
+        args: [--check]
