@@ -103,8 +103,8 @@ def main() -> None:
     std = human_env_std(args.run_dir)
     todo = [(name, None) for name in REFERENCES if args.references] + models(args.run_dir, args.conditions)
     names, checkpoints = zip(*todo, strict=True)
-    # every model in a fresh interpreter with a fixed hash seed, as each lerobot-eval stage is: in session 11
-    # (Zen 4) a model's numbers depended on which model its worker process had measured before
+    # every model in a fresh interpreter with a fixed hash seed, as each lerobot-eval stage is: on a Zen 4 box
+    # a model's numbers depended on which model its worker process had measured before
     os.environ["PYTHONHASHSEED"] = "0"
     context = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(args.jobs, mp_context=context, max_tasks_per_child=1) as pool:
