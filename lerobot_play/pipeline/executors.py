@@ -77,7 +77,7 @@ def merge(stage: Stage, runner: Runner) -> None:
 
 def eval_report(stage: Stage, runner: Runner) -> None:
     """``lerobot-play eval-report`` on the eval stage's ``eval_info.json``."""
-    from lerobot_play.eval_report import write_report
+    from lerobot_play.analysis.success import write_report
 
     eval_dir = runner.by_name[stage.deps[0]].output
     write_report(eval_dir / "eval_info.json")
@@ -85,7 +85,7 @@ def eval_report(stage: Stage, runner: Runner) -> None:
 
 def coverage(stage: Stage, runner: Runner) -> None:
     """The coverage analysis (same code as ``lerobot-play coverage``) over human + every generated run."""
-    from lerobot_play.scripts.coverage import coverage_report
+    from lerobot_play.analysis.coverage import coverage_report
 
     roots = [runner.by_name["record"].output] + [runner.by_name[d].output / "dataset" for d in stage.deps[1:]]
     coverage_report(roots, stage.output.with_suffix(".png"), stage.output)
