@@ -6,6 +6,13 @@ import torch
 from lerobot_play.datasets.features import OBS_ENV_STATE, OBS_GOAL, OBS_STATE
 from lerobot_play.policies.common.goals import last_real_step, select_goal_dims
 from lerobot_play.policies.common.sources import episodes_with_sources
+from lerobot_play.policies.common.state_encoding import (
+    ENCODED_DIM,
+    ENV_FEATURES,
+    POSITION_ORIGIN,
+    POSITION_SCALE,
+    encode_state,
+)
 
 
 def test_last_real_step_ignores_padding():
@@ -19,8 +26,11 @@ def test_last_real_step_ignores_padding():
         last_real_step(window, torch.ones(2, 4, dtype=torch.bool))
 
 
-def _frame_and_episode_columns(meta):
-    """Normalized values of state[0] (= frame index) and env[0] (= episode) as the table stores them."""
+def _frame_and_episode_columns(meta, encoding: str = "continuous"):
+    """Frame index from a network input's first feature (state[0] = frame index in the test dataset): the
+    encoded end-effector x (decimetres from the origin), or the normalized state[0] (``"raw"``)."""
+    if encoding == "continuous":
+        return lambda v: round(v * POSITION_SCALE + POSITION_ORIGIN[0])
     mean_s, std_s = float(meta.stats[OBS_STATE]["mean"][0]), float(meta.stats[OBS_STATE]["std"][0])
     return lambda v: round(v * (std_s + 1e-8) + mean_s)
 
@@ -90,7 +100,7 @@ def test_step_goal_horizon_gives_every_step_its_own_goal_inside_the_episode(tiny
     batch = {"index": starts, **policy._source.table.frames(starts)}
     torch.manual_seed(0)
     windows = policy._source.windows(batch)
-    assert windows.goal.shape == (*windows.states.shape[:2], 19)
+    assert windows.goal.shape == (*windows.states.shape[:2], ENCODED_DIM)
     denorm = _frame_and_episode_columns(goal_dataset_meta)
     goal_frames = torch.tensor([[denorm(v) for v in row] for row in windows.goal[..., 0].tolist()])  # (B, T)
     slot_frames = torch.tensor([[denorm(v) for v in row] for row in windows.states[..., 0].tolist()])
@@ -128,9 +138,10 @@ def test_goal_lookahead_must_not_be_negative():
         GCBCConfig(goal_lookahead=-1)
 
 
-def test_env_goal_space_keeps_the_environment_dims(tiny_policy):
-    policy = tiny_policy("gcbc", goal_space="env")
-    assert policy.config.goal_dim == 11
+@pytest.mark.parametrize("encoding", ["continuous", "raw"])
+def test_env_goal_space_keeps_the_environment_dims(tiny_policy, encoding):
+    policy = tiny_policy("gcbc", goal_space="env", state_encoding=encoding)
+    assert policy.config.goal_dim == (ENCODED_DIM - ENV_FEATURES.start if encoding == "continuous" else 11)
     state = torch.arange(19.0).view(1, 19)
     torch.testing.assert_close(select_goal_dims(state, "env"), state[:, 8:])
     batch = {
@@ -139,13 +150,33 @@ def test_env_goal_space_keeps_the_environment_dims(tiny_policy):
         "action": torch.zeros(2, 6, 8),
     }
     windows = policy._training_windows(batch)
-    torch.testing.assert_close(windows.goal, batch["observation.environment_state"][:, -1])
+    last = torch.cat([batch["observation.state"][:, -1], batch["observation.environment_state"][:, -1]], -1)
+    expected = encode_state(last)[:, ENV_FEATURES] if encoding == "continuous" else last[:, 8:]
+    torch.testing.assert_close(windows.goal, expected)
+
+
+def test_continuous_encoding_needs_raw_states():
+    from lerobot.configs import NormalizationMode
+
+    from lerobot_play.policies.gcbc.configuration_gcbc import GCBCConfig
+
+    assert GCBCConfig().normalization_mapping["STATE"] is NormalizationMode.IDENTITY
+    assert GCBCConfig(state_encoding="raw").normalization_mapping["ENV"] is NormalizationMode.MEAN_STD
+    bad = {
+        "STATE": NormalizationMode.MEAN_STD,
+        "ENV": NormalizationMode.IDENTITY,
+        "ACTION": NormalizationMode.MIN_MAX,
+    }
+    with pytest.raises(ValueError, match=r"normalization_mapping\['STATE'\] must be IDENTITY"):
+        GCBCConfig(normalization_mapping=bad)
+    with pytest.raises(ValueError, match="state_encoding must be one of"):
+        GCBCConfig(state_encoding="sincos")
 
 
 def test_goal_is_normalized_with_the_stats_of_the_state_it_mirrors(tiny_policy, goal_dataset_meta):
     from lerobot.policies.factory import make_pre_post_processors
 
-    policy = tiny_policy("lmp")
+    policy = tiny_policy("lmp", state_encoding="raw")
     pre, _ = make_pre_post_processors(policy.config, dataset_stats=goal_dataset_meta.stats)
     g = torch.Generator().manual_seed(0)
     obs = {
@@ -164,6 +195,22 @@ def test_goal_is_normalized_with_the_stats_of_the_state_it_mirrors(tiny_policy, 
     assert "observation.goal_packed" not in out
     with pytest.raises(ValueError, match="19-D"):
         pre({**obs, OBS_GOAL: torch.zeros(3, 11)})
+
+
+def test_continuous_encoding_goal_passes_the_preprocessor_raw(tiny_policy, goal_dataset_meta):
+    from lerobot.policies.factory import make_pre_post_processors
+
+    policy = tiny_policy("lmp")
+    pre, _ = make_pre_post_processors(policy.config, dataset_stats=goal_dataset_meta.stats)
+    g = torch.Generator().manual_seed(0)
+    obs = {
+        OBS_STATE: torch.randn(3, 8, generator=g),
+        OBS_ENV_STATE: torch.randn(3, 11, generator=g),
+        OBS_GOAL: torch.randn(3, 19, generator=g),
+    }
+    out = pre(dict(obs))
+    for key in (OBS_STATE, OBS_ENV_STATE, OBS_GOAL):
+        torch.testing.assert_close(out[key], obs[key])
 
 
 def test_episodes_with_sources(goal_dataset_root):

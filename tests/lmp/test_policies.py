@@ -21,13 +21,14 @@ def _obs(batch=3, seed=0):
 
 def test_prior_and_posterior_shapes(tiny_policy):
     policy = tiny_policy("lmp", latent_dim=5)
-    states, actions = torch.randn(4, 9, 19), torch.randn(4, 9, 8)
+    width = policy.config.input_state_dim  # the encoded state (26)
+    states, actions = torch.randn(4, 9, width), torch.randn(4, 9, 8)
     posterior = policy.model.recognition(states, actions, torch.tensor([9, 2, 5, 1]))
-    prior = policy.model.proposal(states[:, 0], torch.randn(4, 19))
+    prior = policy.model.proposal(states[:, 0], torch.randn(4, width))
     for dist in (posterior, prior):
         assert dist.mean.shape == dist.std.shape == (4, 5)
         assert (dist.std > 0).all()
-    assert policy.model.decoder(states, torch.randn(4, 19), posterior.rsample()).means.shape == (4, 9, 8, 3)
+    assert policy.model.decoder(states, torch.randn(4, width), posterior.rsample()).means.shape == (4, 9, 8, 3)
 
 
 def test_lmp_replans_exactly_every_n_calls_and_reset_starts_a_new_plan(tiny_policy):
@@ -77,7 +78,10 @@ def test_tiny_policy_overfits_a_tiny_dataset(tiny_policy, goal_dataset_meta, pol
     from lerobot.policies.factory import make_pre_post_processors
 
     torch.manual_seed(0)
-    policy = tiny_policy(policy_type, decoder_hidden_size=64, window_min_length=12, window_max_length=12)
+    # raw encoding: the synthetic dataset's state[0] is a frame counter (0..160), not a position in metres
+    policy = tiny_policy(
+        policy_type, decoder_hidden_size=64, window_min_length=12, window_max_length=12, state_encoding="raw"
+    )
     pre, _ = make_pre_post_processors(policy.config, dataset_stats=goal_dataset_meta.stats)
     dataset = LeRobotDataset("local/lmp_test", root=goal_dataset_meta.root, episodes=[1])
     frames = [dataset[i] for i in (0, 10, 20, 30)]

@@ -64,8 +64,8 @@ def test_gcbc_acting_ignores_history_and_equals_the_training_pass(play_dataset, 
         policy.select_action({**{k: v[:, t] for k, v in frames.items()}, OBS_GOAL: goal})[0]
         for t in range(12)
     ]
-    states = torch.cat([frames[OBS_STATE], frames[OBS_ENV_STATE]], dim=-1)
-    expected = policy.decoder(states, goal, previous=states[:, 0]).mean()[0]
+    states = policy.config.encode_states(torch.cat([frames[OBS_STATE], frames[OBS_ENV_STATE]], dim=-1))
+    expected = policy.decoder(states, policy.config.encode_states(goal), previous=states[:, 0]).mean()[0]
     torch.testing.assert_close(torch.stack(acted), expected, atol=1e-5, rtol=1e-5)
     # the action at frame 50 depends on the frames before it only through the state change (delta)
     last = {**{k: v[:, 11] for k, v in frames.items()}, OBS_GOAL: goal}

@@ -53,8 +53,8 @@ def test_gcbc_acting_equals_the_training_window(play_dataset):
     acted = [
         policy.select_action({**{k: v[:, t] for k, v in frames.items()}, OBS_GOAL: goal})[0] for t in range(6)
     ]
-    states = torch.cat([frames[OBS_STATE], frames[OBS_ENV_STATE]], dim=-1)
-    expected = policy.decoder(states, goal).mean()[0]
+    states = policy.config.encode_states(torch.cat([frames[OBS_STATE], frames[OBS_ENV_STATE]], dim=-1))
+    expected = policy.decoder(states, policy.config.encode_states(goal)).mean()[0]
     torch.testing.assert_close(torch.stack(acted), expected, atol=1e-5, rtol=1e-5)
 
 

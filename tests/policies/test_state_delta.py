@@ -44,7 +44,8 @@ def test_scale_is_fitted_on_the_training_set_and_saved(play_dataset, tmp_path, c
     extra = {"rnn_hidden_size": 16} if config_cls is PlayBCConfig else GOAL_SMALL
     policy = _policy(play_dataset, config_cls(**{**SMALL, **extra}))
     delta = next(m for m in policy.modules() if isinstance(m, StateDelta))
-    differences = _training_table(policy).within_episode_differences(policy.config.state_keys)
+    encode = getattr(policy.config, "encode_states", None)  # the goal policies' state encoding
+    differences = _training_table(policy).within_episode_differences(policy.config.state_keys, encode)
     spread = (differences * delta.scale).std(dim=0)
     moving = differences.std(dim=0) > 1e-3  # the frame-index column moves by a constant step
     torch.testing.assert_close(spread[moving], torch.ones(int(moving.sum())), atol=1e-4, rtol=1e-4)
@@ -77,14 +78,14 @@ def test_gcbc_restart_keeps_the_previous_state_like_a_mid_episode_window(play_da
     policy = _policy(play_dataset, config)
     table = policy._source.table
     frames = _episode_frames(table, start=45, length=8)
-    goal_raw = torch.cat([table.columns[OBS_STATE][60], table.columns[OBS_ENV_STATE][60]])  # normalized
+    goal_raw = torch.cat([table.columns[OBS_STATE][60], table.columns[OBS_ENV_STATE][60]])  # as the preprocessor leaves it
     acted = []
     policy.reset()
     for t in range(8):
         batch = {k: v[:, t] for k, v in frames.items()}
         acted.append(policy.select_action({**batch, OBS_GOAL: goal_raw.unsqueeze(0)})[0])
-    states = torch.cat([frames[OBS_STATE], frames[OBS_ENV_STATE]], dim=-1)  # (1, 8, 19)
-    goal = goal_raw.unsqueeze(0)
+    states = config.encode_states(torch.cat([frames[OBS_STATE], frames[OBS_ENV_STATE]], dim=-1))  # (1, 8, 26)
+    goal = config.encode_states(goal_raw.unsqueeze(0))
     second = policy.decoder(states[:, 4:], goal, previous=states[:, 3]).mean()[0]  # window at frame 49
     torch.testing.assert_close(torch.stack(acted[4:]), second, atol=1e-5, rtol=1e-5)
     first = policy.decoder(states[:, :4], goal, previous=states[:, 0]).mean()[0]

@@ -8,17 +8,41 @@ decoder, the goal, the training windows, acting and the optimizer preset. Every 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from lerobot.configs import NormalizationMode
+from torch import Tensor
 
 from lerobot_play.config_checks import config_check
 from lerobot_play.policies.common.discretized_logistic import SELECTION_MODES
 from lerobot_play.policies.common.feedforward import DECODER_TYPES
 from lerobot_play.policies.common.gaussian_head import ACTION_HEADS
-from lerobot_play.policies.common.goals import GOAL_SPACES, goal_dim
-from lerobot_play.policies.common.play_config import PlayPolicyConfig, default_normalization
+from lerobot_play.policies.common.goals import GOAL_SPACES, encode_input, input_goal_dim, input_state_dim
+from lerobot_play.policies.common.play_config import PlayPolicyConfig
 from lerobot_play.policies.common.recurrent import RNN_TYPES
+from lerobot_play.policies.common.state_encoding import STATE_ENCODINGS
+
+GOAL_RELABELLINGS = ("scene_events", "window_end")
+"""Field ``goal_relabelling``: goals at the next scene change's peak, or the paper's window end only."""
+
+
+def goal_normalization() -> dict[str, NormalizationMode]:
+    """Both state inputs pass the normalizer unchanged (the policy encodes raw states with fixed physical
+    scales, :mod:`~lerobot_play.policies.common.state_encoding`); ``MIN_MAX`` for the action."""
+    return {
+        "STATE": NormalizationMode.IDENTITY,
+        "ENV": NormalizationMode.IDENTITY,
+        "ACTION": NormalizationMode.MIN_MAX,
+    }
+
+
+def raw_normalization() -> dict[str, NormalizationMode]:
+    """Mean/std for both state inputs (``state_encoding="raw"``), ``MIN_MAX`` for the action."""
+    return {
+        "STATE": NormalizationMode.MEAN_STD,
+        "ENV": NormalizationMode.MEAN_STD,
+        "ACTION": NormalizationMode.MIN_MAX,
+    }
 
 
 @dataclass
@@ -28,6 +52,13 @@ class GoalConditionedConfig(PlayPolicyConfig):
     Args:
         normalization_mapping: normalization per feature type; ``ACTION`` must stay ``MIN_MAX`` (the
             action bins span each dimension's dataset ``[min, max]``). The goal uses the state's stats.
+            Unset (None), it follows ``state_encoding``: ``IDENTITY`` for ``STATE`` and ``ENV`` with the
+            continuous encoding (which must read raw states), ``MEAN_STD`` with ``"raw"``.
+        state_encoding: how the 19-D state (and goal) enters the networks. ``"continuous"`` (default):
+            end-effector and block orientations as rotation features with the block's symmetric poses
+            folded, positions in decimetres, fingers and fixtures by their travel; 26 features, no dataset
+            statistics (:mod:`~lerobot_play.policies.common.state_encoding`). ``"raw"``: the paper's
+            normalized 19-D state (Euler angles that wrap, a button normalized by its 0.6 mm play std).
         goal_space: ``"full"`` (19-D goal: robot 8 + environment 11, LfP) or ``"env"`` (the 11
             environment dims only, the arm pose is left free).
         decoder_type: ``"rnn"`` (paper: a recurrent decoder of ``rnn_type`` cells) or ``"mlp"`` (not in the
@@ -50,6 +81,14 @@ class GoalConditionedConfig(PlayPolicyConfig):
         window_min_length: shortest training window in steps (Play-BC: 32; MCIL: 16).
         window_max_length: longest training window in steps (Play-BC: 64; MCIL: 32). A window that would
             run past its episode's end is cut there; its goal is its last real step.
+        goal_relabelling: ``"scene_events"`` (default, not in the paper): a training window starting at frame
+            t is relabelled with the peak of the next change of the scene after t (a drawer's final
+            opening, a button at its deepest, the block where it came to rest), found from the states alone
+            (:mod:`~lerobot_play.policies.common.scene_events`), and cut there when it would run past it;
+            frames with no such change within ``max_goal_ahead`` steps keep the paper's goal.
+            ``"window_end"``: the paper's hindsight relabelling only (the window's last real step).
+        max_goal_ahead: ``"scene_events"``: the farthest a relabelled goal may lie ahead of a window's
+            first frame (240 = the eval episode's length).
         goal_lookahead: how far past a window the hindsight goal may lie: the goal is the state ``k`` steps
             after the window's last real step, ``k`` uniform in ``[0, goal_lookahead]`` and capped at the
             episode's last frame. 0 (default): the window's last step, the paper's relabelling. Larger
@@ -75,10 +114,11 @@ class GoalConditionedConfig(PlayPolicyConfig):
     """
 
     n_obs_steps: int = 1
-    normalization_mapping: dict[str, NormalizationMode] = field(default_factory=default_normalization)
+    normalization_mapping: dict[str, NormalizationMode] | None = None
 
-    # Goal.
+    # Goal and state inputs.
     goal_space: str = "full"
+    state_encoding: str = "continuous"
 
     # Decoder pi(a_t | s_t, s_g[, z]).
     decoder_type: str = "rnn"
@@ -93,6 +133,8 @@ class GoalConditionedConfig(PlayPolicyConfig):
     input_clip: float = 10.0
 
     # Training windows (hindsight relabelled).
+    goal_relabelling: str = "scene_events"
+    max_goal_ahead: int = 240
     window_min_length: int = 32
     window_max_length: int = 64
     goal_lookahead: int = 0
@@ -111,8 +153,14 @@ class GoalConditionedConfig(PlayPolicyConfig):
 
     @config_check
     def __post_init__(self) -> None:
+        self._check_choice("state_encoding", self.state_encoding, STATE_ENCODINGS)
+        if self.normalization_mapping is None:
+            continuous = self.state_encoding == "continuous"
+            self.normalization_mapping = goal_normalization() if continuous else raw_normalization()
         super().__post_init__()
         self._check_choice("goal_space", self.goal_space, GOAL_SPACES)
+        self._check_choice("goal_relabelling", self.goal_relabelling, GOAL_RELABELLINGS)
+        self._check("max_goal_ahead", self.max_goal_ahead >= 1, ">= 1")
         self._check_choice("decoder_type", self.decoder_type, DECODER_TYPES)
         self._check_choice("rnn_type", self.rnn_type, RNN_TYPES)
         self._check_choice("action_head", self.action_head, ACTION_HEADS)
@@ -150,6 +198,14 @@ class GoalConditionedConfig(PlayPolicyConfig):
         if self.drop_n_last_frames is None:
             self.drop_n_last_frames = self.window_min_length - 1
         self._check("drop_n_last_frames", self.drop_n_last_frames >= 0, ">= 0")
+        if self.state_encoding == "continuous":
+            for kind in ("STATE", "ENV"):
+                mode = self.normalization_mapping.get(kind)
+                if mode is not NormalizationMode.IDENTITY:
+                    raise ValueError(
+                        f"{type(self).__name__}.normalization_mapping['{kind}'] must be IDENTITY with "
+                        f"state_encoding='continuous' (the encoding reads raw states), got {mode}"
+                    )
         action_mode = self.normalization_mapping.get("ACTION")
         if action_mode is not NormalizationMode.MIN_MAX:
             raise ValueError(
@@ -161,7 +217,21 @@ class GoalConditionedConfig(PlayPolicyConfig):
         if not ok:
             raise ValueError(f"{type(self).__name__}.{name} must be {expected}, got {getattr(self, name)!r}")
 
+    def encode_states(self, states: Tensor) -> Tensor:
+        """The networks' state input (..., S) of (..., 19) states as the preprocessor leaves them."""
+        return encode_input(states, self.state_encoding, self.input_clip)
+
+    @property
+    def input_state_dim(self) -> int:
+        """Width of the networks' state input: 26 (continuous encoding) or 19 (raw)."""
+        return input_state_dim(self.state_encoding)
+
+    @property
+    def state_delta_dim(self) -> int:
+        """Width of the state-change input: the state input's with ``state_delta_input``, else 0."""
+        return self.input_state_dim if self.state_delta_input else 0
+
     @property
     def goal_dim(self) -> int:
-        """Width of the goal input (19 or 11)."""
-        return goal_dim(self.goal_space)
+        """Width of the goal input: 26 / 15 (continuous, full / env) or 19 / 11 (raw)."""
+        return input_goal_dim(self.goal_space, self.state_encoding)

@@ -13,9 +13,11 @@
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import torch
 from torch import Tensor, nn
 
@@ -28,12 +30,15 @@ from lerobot_play.policies.common.discretized_logistic import (
 from lerobot_play.policies.common.feedforward import make_decoder_core
 from lerobot_play.policies.common.gaussian_head import FixedScaleGaussian, GaussianHead
 from lerobot_play.policies.common.goal_config import GoalConditionedConfig
-from lerobot_play.policies.common.goals import hindsight_goal, last_real_step, select_goal_dims
+from lerobot_play.policies.common.goals import encode_input, goal_from_input, hindsight_goal, last_real_step
 from lerobot_play.policies.common.input_skip import make_input_skip
 from lerobot_play.policies.common.recurrent import RecurrentState
+from lerobot_play.policies.common.scene_events import next_event_goal_rows
 from lerobot_play.policies.common.state_delta import StateDelta
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
+
+logger = logging.getLogger(__name__)
 
 ActionDistribution = DiscretizedLogisticMixture | FixedScaleGaussian
 """What a goal decoder's head returns: ``log_prob(x)`` (..., A) and ``select(mode, temperature)``."""
@@ -72,7 +77,8 @@ class TrainingWindows:
 
 
 def state_input(config: GoalConditionedConfig, batch: dict[str, Tensor], window: bool) -> Tensor:
-    """Concatenate the two state inputs into (B, 19) or, with ``window``, (B, T, 19); clipped."""
+    """The two state inputs as the network's state input (B, S) or, with ``window``, (B, T, S): their
+    continuous encoding (``state_encoding="continuous"``, S = 26) or the normalized 19-D state, clipped."""
     ndim = 3 if window else 2
     parts = []
     for key, width in config.state_dims.items():
@@ -84,11 +90,11 @@ def state_input(config: GoalConditionedConfig, batch: dict[str, Tensor], window:
             raise ValueError(f"{key!r} has shape {tuple(value.shape)}; expected {expected} for {config.type}")
         parts.append(value)
     x = torch.cat(parts, dim=-1).float()  # (B, [T,] 19)
-    return x.clamp(-config.input_clip, config.input_clip)
+    return encode_input(x, config.state_encoding, config.input_clip)  # (B, [T,] S)
 
 
 def goal_input(config: GoalConditionedConfig, batch: dict[str, Tensor]) -> Tensor:
-    """The normalized eval-time goal (B, G) from ``observation.goal`` (B, 19), clipped.
+    """The eval-time goal input (B, G) from ``observation.goal`` (B, 19), encoded as the state is.
 
     Raises:
         KeyError: when the batch has no goal (the env must expose the obs key ``goal``).
@@ -102,8 +108,8 @@ def goal_input(config: GoalConditionedConfig, batch: dict[str, Tensor]) -> Tenso
     goal = batch[OBS_GOAL]
     if goal.dim() != 2 or goal.shape[-1] != config.state_dim:
         raise ValueError(f"{OBS_GOAL!r} has shape {tuple(goal.shape)}; expected (B, {config.state_dim})")
-    goal = select_goal_dims(goal.float(), config.goal_space)  # (B, G)
-    return goal.clamp(-config.input_clip, config.input_clip)
+    x = encode_input(goal.float(), config.state_encoding, config.input_clip)  # (B, S)
+    return goal_from_input(x, config.goal_space, config.state_encoding)  # (B, G)
 
 
 def windows_from_batch(config: GoalConditionedConfig, batch: dict[str, Tensor]) -> TrainingWindows:
@@ -114,7 +120,7 @@ def windows_from_batch(config: GoalConditionedConfig, batch: dict[str, Tensor]) 
         is_pad = torch.zeros(actions.shape[:2], dtype=torch.bool, device=actions.device)
     is_pad = is_pad.to(actions.device, torch.bool)
     states = state_input(config, batch, window=True)  # (B, T, 19)
-    goal = select_goal_dims(last_real_step(states, is_pad), config.goal_space)  # (B, G)
+    goal = goal_from_input(last_real_step(states, is_pad), config.goal_space, config.state_encoding)  # (B, G)
     return TrainingWindows(
         states=states, actions=actions.float(), goal=goal, is_pad=is_pad, previous=states[:, 0]
     )
@@ -131,7 +137,26 @@ class GoalWindowSource:
 
     def __init__(self, config: GoalConditionedConfig, dataset_meta: Any, dataset_stats: dict | None) -> None:
         self.config = config
-        self.table = load_frame_table(config, dataset_meta, dataset_stats)
+        self.goal_rows: Tensor | None = None
+        on_raw = self._segment if config.goal_relabelling == "scene_events" else None
+        self.table = load_frame_table(config, dataset_meta, dataset_stats, on_raw)
+        if self.goal_rows is not None:
+            self.goal_rows = self.goal_rows.to(self.table.episode_end.device)
+
+    def _segment(self, table) -> None:
+        """Each frame's next scene-event peak (:mod:`.scene_events`), from the raw states."""
+        states = torch.cat([table.columns[key] for key in self.config.state_keys], dim=-1).double().numpy()
+        rows = torch.arange(table.num_frames)
+        starts = (table.previous_rows(rows) == rows).numpy()
+        goal = next_event_goal_rows(states, starts, self.config.max_goal_ahead)
+        self.goal_rows = torch.from_numpy(goal)
+        logger.info(
+            "%s scene-event goals: %.1f %% of %d frames, median %d steps ahead",
+            self.config.type,
+            100.0 * float((goal >= 0).mean()),
+            table.num_frames,
+            int(np.median((goal - rows.numpy())[goal >= 0])) if (goal >= 0).any() else 0,
+        )
 
     def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
         """Windows starting at the batch's frames ``index`` (B,), each relabelled with a later state of its episode:
@@ -146,11 +171,12 @@ class GoalWindowSource:
             generator,
             cfg.goal_lookahead,
             cfg.step_goal_horizon,
+            self.goal_rows,
         )
         check_table_matches(cfg.type, batch, {key: value[:, 0] for key, value in win.values.items()})
         states = state_input(cfg, win.values, window=True)  # (B, T, 19)
         goals = win.ahead if win.step_ahead is None else win.step_ahead
-        goal = hindsight_goal(goals, cfg.goal_space).clamp(-cfg.input_clip, cfg.input_clip)  # (B, [T,] G)
+        goal = hindsight_goal(goals, cfg.goal_space, cfg.state_encoding, cfg.input_clip)  # (B, [T,] G)
         previous = state_input(cfg, win.previous, window=False)  # (B, 19)
         return TrainingWindows(
             states=states, actions=win.values[ACTION], goal=goal, is_pad=win.is_pad, previous=previous
@@ -191,8 +217,8 @@ class GoalConditionedDecoder(nn.Module):
         super().__init__()
         self.latent_dim = latent_dim
         delta_dim = config.state_delta_dim
-        self.delta = StateDelta(config.state_dim, config.input_clip) if delta_dim else None
-        input_size = config.state_dim + config.goal_dim + latent_dim + delta_dim
+        self.delta = StateDelta(config.input_state_dim, config.input_clip) if delta_dim else None
+        input_size = config.input_state_dim + config.goal_dim + latent_dim + delta_dim
         self.core = make_decoder_core(
             config.decoder_type,
             input_size,

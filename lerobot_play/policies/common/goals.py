@@ -28,6 +28,7 @@ import torch
 from torch import Tensor
 
 from lerobot_play.datasets.features import ENV_DIM, FULL_STATE_DIM, OBS_ENV_STATE, OBS_STATE, STATE_DIM
+from lerobot_play.policies.common.state_encoding import ENCODED_DIM, ENV_FEATURES, encode_state
 
 GOAL_SPACES = ("full", "env")
 """Which dims of the 19-D state a goal holds: all of them, or the 11 environment dims."""
@@ -92,6 +93,38 @@ def last_real_step(window: Tensor, is_pad: Tensor) -> Tensor:
     return window.gather(1, index).squeeze(1)  # (B, D)
 
 
-def hindsight_goal(last_values: Mapping[str, Tensor], goal_space: str) -> Tensor:
+def encode_input(state: Tensor, encoding: str, clip: float) -> Tensor:
+    """The network input (..., S) of (..., 19) states as the preprocessor left them: the continuous
+    encoding of raw states (``"continuous"``, :mod:`.state_encoding`) or the normalized states clipped to
+    ``[-clip, clip]`` (``"raw"``)."""
+    if encoding == "continuous":
+        return encode_state(state)
+    return state.clamp(-clip, clip)
+
+
+def input_state_dim(encoding: str) -> int:
+    """Width of :func:`encode_input`'s output: 26 (continuous) or 19 (raw)."""
+    return ENCODED_DIM if encoding == "continuous" else FULL_STATE_DIM
+
+
+def input_goal_dim(goal_space: str, encoding: str) -> int:
+    """Width of a goal input in ``goal_space`` under ``encoding``: 26 / 15 (continuous), 19 / 11 (raw)."""
+    check_goal_space(goal_space)
+    if encoding == "continuous":
+        return ENCODED_DIM if goal_space == "full" else ENCODED_DIM - ENV_FEATURES.start
+    return goal_dim(goal_space)
+
+
+def goal_from_input(x: Tensor, goal_space: str, encoding: str) -> Tensor:
+    """The goal-space part (..., G) of a network-input state ``x`` (:func:`encode_input`'s output)."""
+    check_goal_space(goal_space)
+    if encoding != "continuous":
+        return select_goal_dims(x, goal_space)
+    if x.shape[-1] != ENCODED_DIM:
+        raise ValueError(f"an encoded goal is taken from a {ENCODED_DIM}-D input, got shape {tuple(x.shape)}")
+    return x if goal_space == "full" else x[..., ENV_FEATURES]
+
+
+def hindsight_goal(last_values: Mapping[str, Tensor], goal_space: str, encoding: str, clip: float) -> Tensor:
     """Hindsight goal (..., G) from a window's goal-frame values ``{key: (..., D)}`` ((B, D) or (B, T, D))."""
-    return select_goal_dims(full_state(last_values), goal_space)
+    return goal_from_input(encode_input(full_state(last_values), encoding, clip), goal_space, encoding)

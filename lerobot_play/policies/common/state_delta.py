@@ -22,7 +22,7 @@ forgets it on ``reset()`` (new episodes).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 import torch
@@ -88,10 +88,16 @@ class StateDelta(nn.Module):
         return self._scaled(state - previous)
 
 
-def fit_state_delta(delta: StateDelta | None, table: FrameTable, keys: Sequence[str]) -> None:
-    """Fit ``delta``'s scale to the within-episode differences of the training table's ``keys`` (no-op if None)."""
+def fit_state_delta(
+    delta: StateDelta | None,
+    table: FrameTable,
+    keys: Sequence[str],
+    transform: Callable[[Tensor], Tensor] | None = None,
+) -> None:
+    """Fit ``delta``'s scale to the within-episode differences of the training table's ``keys`` (no-op if None),
+    taken of ``transform`` of the concatenated columns (the policy's state encoding) when given."""
     if delta is not None:
-        delta.fit(table.within_episode_differences(keys))
+        delta.fit(table.within_episode_differences(keys, transform))
 
 
 class PreviousState:

@@ -9,6 +9,7 @@ training batch is checked against it so a table read from other data or stats ca
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from typing import Any
 
 import torch
@@ -44,11 +45,19 @@ def check_dataset_features(config: PlayPolicyConfig, features: dict[str, dict]) 
             )
 
 
-def load_frame_table(config: PlayPolicyConfig, dataset_meta: Any, dataset_stats: dict | None) -> FrameTable:
-    """Check the features, read the state and action columns into RAM and normalize them once."""
+def load_frame_table(
+    config: PlayPolicyConfig,
+    dataset_meta: Any,
+    dataset_stats: dict | None,
+    on_raw: Callable[[FrameTable], None] | None = None,
+) -> FrameTable:
+    """Check the features, read the state and action columns into RAM and normalize them once;
+    ``on_raw(table)`` is called before normalizing (e.g. to segment the raw states)."""
     check_dataset_features(config, dataset_meta.features)
     widths = {**config.state_dims, ACTION: config.action_dim}
     table = FrameTable.from_dataset_meta(dataset_meta, widths)
+    if on_raw is not None:
+        on_raw(table)
     normalizer = NormalizerProcessorStep(
         features={**config.input_features, **config.output_features},
         norm_map=config.normalization_mapping,

@@ -13,7 +13,7 @@ sampler (``EpisodeAwareSampler``) only proposes frames of the selected episodes
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -170,6 +170,7 @@ class FrameTable:
         generator: torch.Generator | None = None,
         lookahead: int = 0,
         step_horizon: int = 0,
+        goal_rows: Tensor | None = None,
     ) -> WindowBatch:
         """Windows starting at absolute frames ``index`` (B,), of random length in [min_length, max_length].
 
@@ -178,6 +179,11 @@ class FrameTable:
         window's last real step (the lengths are drawn first, so lookahead 0 draws the same windows). With
         ``step_horizon > 0``, ``WindowBatch.step_ahead`` holds, for every slot, the frame a random
         ``1..step_horizon`` steps after it (drawn last: the windows and ``ahead`` stay the same).
+
+        ``goal_rows`` (N,) gives frames a relabelled goal (a table row later in the same episode, or -1 for
+        none; :mod:`~lerobot_play.policies.common.scene_events`): a window starting at such a frame is cut at
+        its goal row when it would run past it, and ``ahead`` holds that goal; windows starting at frames
+        without one keep the rules above.
         """
         if not 1 <= min_length <= max_length:
             raise ValueError(f"need 1 <= min_length <= max_length, got {min_length} and {max_length}")
@@ -190,6 +196,9 @@ class FrameTable:
         wanted = torch.randint(min_length, max_length + 1, rows.shape, generator=generator, device="cpu")
         available = self.episode_end[rows] - self.first_index - rows  # (B,) frames left in the episode
         lengths = torch.minimum(wanted.to(device), available)  # (B,)
+        goal = None if goal_rows is None else goal_rows[rows]  # (B,) -1: no relabelled goal
+        if goal is not None:
+            lengths = torch.where(goal >= 0, torch.minimum(lengths, goal - rows + 1), lengths)
         steps = torch.arange(int(lengths.max()), device=device)  # (T,)
         is_pad = steps.unsqueeze(0) >= lengths.unsqueeze(1)  # (B, T)
         gather = rows.unsqueeze(1) + torch.minimum(steps.unsqueeze(0), (lengths - 1).unsqueeze(1))  # (B, T)
@@ -205,6 +214,11 @@ class FrameTable:
             extra = torch.randint(0, lookahead + 1, rows.shape, generator=generator, device="cpu").to(device)
             ahead_rows = torch.minimum(last_rows + extra, episode_last)  # (B,)
             ahead = self._take(ahead_rows)  # (B, D)
+        if goal is not None:
+            ahead = {
+                key: torch.where((goal >= 0).unsqueeze(-1), col[goal.clamp_min(0)], ahead[key])
+                for key, col in self.columns.items()
+            }  # (B, D)
         if step_horizon > 0:
             k = torch.randint(1, step_horizon + 1, gather.shape, generator=generator, device="cpu").to(device)
             step_rows = torch.minimum(gather + k, episode_last.unsqueeze(1))  # (B, T)
@@ -229,9 +243,14 @@ class FrameTable:
         same = (rows > 0) & (self.episode_end[earlier] == self.episode_end[rows])
         return torch.where(same, earlier, rows)
 
-    def within_episode_differences(self, keys: Sequence[str]) -> Tensor:
-        """Differences frame - previous frame (N', D) of the concatenated ``keys`` columns, inside episodes."""
+    def within_episode_differences(
+        self, keys: Sequence[str], transform: Callable[[Tensor], Tensor] | None = None
+    ) -> Tensor:
+        """Differences frame - previous frame (N', D) of the concatenated ``keys`` columns (or of ``transform``
+        of them, (N, D')), inside episodes."""
         values = torch.cat([self.columns[key] for key in keys], dim=-1)  # (N, D)
+        if transform is not None:
+            values = transform(values)  # (N, D')
         same_episode = (self.episode_end[1:] == self.episode_end[:-1]).to(values.device)  # (N - 1,)
         return (values[1:] - values[:-1])[same_episode]
 

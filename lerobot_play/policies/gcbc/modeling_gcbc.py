@@ -58,7 +58,7 @@ class GCBCPolicy(PreTrainedPolicy):
             GoalWindowSource(config, dataset_meta, dataset_stats) if dataset_meta is not None else None
         )
         if self._source is not None:
-            fit_state_delta(self.decoder.delta, self._source.table, config.state_keys)
+            fit_state_delta(self.decoder.delta, self._source.table, config.state_keys, config.encode_states)
         self._previous = PreviousState()
         self.reset()
 

@@ -85,7 +85,9 @@ class LMPPolicy(PreTrainedPolicy):
             GoalWindowSource(config, dataset_meta, dataset_stats) if dataset_meta is not None else None
         )
         if self._source is not None:
-            fit_state_delta(self.model.decoder.delta, self._source.table, config.state_keys)
+            fit_state_delta(
+                self.model.decoder.delta, self._source.table, config.state_keys, config.encode_states
+            )
         self._previous = PreviousState()
         self.reset()
 
@@ -252,7 +254,9 @@ class PlanRecognition(nn.Module):
         super().__init__()
         rnn_cls = nn.LSTM if config.rnn_type == "lstm" else nn.GRU
         hidden = config.posterior_hidden_size
-        sizes = [config.state_dim + config.action_dim] + [2 * hidden] * (config.posterior_num_layers - 1)
+        sizes = [config.input_state_dim + config.action_dim] + [2 * hidden] * (
+            config.posterior_num_layers - 1
+        )
         self.forward_rnns = nn.ModuleList(rnn_cls(size, hidden, batch_first=True) for size in sizes)
         self.backward_rnns = nn.ModuleList(rnn_cls(size, hidden, batch_first=True) for size in sizes)
         self.head = GaussianHead(2 * hidden, config.latent_dim)
@@ -276,7 +280,7 @@ class PlanProposal(nn.Module):
     def __init__(self, config: LMPConfig) -> None:
         super().__init__()
         layers: list[nn.Module] = []
-        width = config.state_dim + config.goal_dim
+        width = config.input_state_dim + config.goal_dim
         for _ in range(config.prior_num_layers):
             layers += [nn.Linear(width, config.prior_hidden_size), nn.ReLU()]
             width = config.prior_hidden_size
