@@ -50,7 +50,8 @@ def test_reverse_real_steps_reverses_only_the_real_prefix():
 def test_plan_recognition_equals_packed_bidirectional_rnn(tiny_policy, rnn_type):
     """Our padding-aware bidirectional RNN computes what a packed 2-layer bidirectional nn.LSTM/GRU does."""
     torch.manual_seed(0)
-    policy = tiny_policy("lmp", rnn_type=rnn_type, posterior_num_layers=2, state_encoding="raw")  # 19 + 8 inputs
+    # raw encoding: the reference RNN reads the 19-D state and the 8-D action
+    policy = tiny_policy("lmp", rnn_type=rnn_type, posterior_num_layers=2, state_encoding="raw")
     recognition: PlanRecognition = policy.model.recognition
     cls = torch.nn.LSTM if rnn_type == "lstm" else torch.nn.GRU
     hidden = policy.config.posterior_hidden_size

@@ -28,7 +28,8 @@ def test_prior_and_posterior_shapes(tiny_policy):
     for dist in (posterior, prior):
         assert dist.mean.shape == dist.std.shape == (4, 5)
         assert (dist.std > 0).all()
-    assert policy.model.decoder(states, torch.randn(4, width), posterior.rsample()).means.shape == (4, 9, 8, 3)
+    decoded = policy.model.decoder(states, torch.randn(4, width), posterior.rsample())
+    assert decoded.means.shape == (4, 9, 8, 3)
 
 
 def test_lmp_replans_exactly_every_n_calls_and_reset_starts_a_new_plan(tiny_policy):

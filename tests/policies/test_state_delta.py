@@ -78,7 +78,7 @@ def test_gcbc_restart_keeps_the_previous_state_like_a_mid_episode_window(play_da
     policy = _policy(play_dataset, config)
     table = policy._source.table
     frames = _episode_frames(table, start=45, length=8)
-    goal_raw = torch.cat([table.columns[OBS_STATE][60], table.columns[OBS_ENV_STATE][60]])  # as the preprocessor leaves it
+    goal_raw = torch.cat([table.columns[OBS_STATE][60], table.columns[OBS_ENV_STATE][60]])  # as preprocessed
     acted = []
     policy.reset()
     for t in range(8):
