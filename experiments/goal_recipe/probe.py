@@ -10,7 +10,10 @@ Goals (``--goal``):
   per frame per epoch (redrawn each batch);
 - ``attempt``: each frame of a successful operator attempt (the ``behaviour`` / ``attempt_index`` columns)
   gets the state where that attempt first satisfies its task's predicate; other frames are dropped;
-- ``attempt+hindsight:H``: attempt goals where there is one, hindsight goals elsewhere.
+- ``attempt+hindsight:H``: attempt goals where there is one, hindsight goals elsewhere;
+- ``segment``: each frame gets the last state of its behaviour segment (any behaviour, success or not: the
+  operator's segmentation only, no predicates), when at most ``--max_ahead`` frames away;
+- ``event``: the next scene-change peak (:mod:`lerobot_play.policies.common.scene_events`; no annotations).
 
     python experiments/goal_recipe/probe.py DATASET [DATASET ...] --goal=hindsight:240 --encoding=continuous \
         --steps=20000 --instances=10 --seed=0
@@ -61,6 +64,14 @@ def load(root: Path) -> dict[str, np.ndarray]:
         "behaviour": np.asarray(table.column("behaviour").to_pylist(), dtype=object)[order],
         "attempt": table.column("attempt_index").to_numpy()[order],
     }
+
+
+def segment_goal_rows(attempt: np.ndarray, episode: np.ndarray) -> np.ndarray:
+    """Per frame, the last row of its behaviour segment (the operator's ``attempt_index``, any behaviour)."""
+    change = np.r_[True, (attempt[1:] != attempt[:-1]) | (episode[1:] != episode[:-1])]
+    starts = np.flatnonzero(change)
+    ends = np.r_[starts[1:], len(attempt)] - 1
+    return np.repeat(ends, np.diff(np.r_[starts, len(attempt)]))
 
 
 def attempt_goal_rows(states: np.ndarray, behaviour: np.ndarray, attempt: np.ndarray, episode: np.ndarray):
@@ -134,6 +145,9 @@ def main() -> None:
     horizon = int(h) if h else 0
     if kind.startswith("attempt"):
         att = attempt_goal_rows(states, behaviour, attempt, episode)
+    elif kind.startswith("segment"):
+        att = segment_goal_rows(attempt, episode)
+        att[att - np.arange(n) > args.max_ahead] = -1
     elif kind.startswith("event"):
         att = next_event_goal_rows(states, first, args.max_ahead)
     else:

@@ -20,10 +20,8 @@ from lerobot_play.policies.common.gaussian_head import ACTION_HEADS
 from lerobot_play.policies.common.goals import GOAL_SPACES, encode_input, input_goal_dim, input_state_dim
 from lerobot_play.policies.common.play_config import PlayPolicyConfig
 from lerobot_play.policies.common.recurrent import RNN_TYPES
+from lerobot_play.policies.common.relabelling import GOAL_RELABELLINGS
 from lerobot_play.policies.common.state_encoding import STATE_ENCODINGS
-
-GOAL_RELABELLINGS = ("scene_events", "window_end")
-"""Field ``goal_relabelling``: goals at the next scene change's peak, or the paper's window end only."""
 
 
 def goal_normalization() -> dict[str, NormalizationMode]:
@@ -81,14 +79,15 @@ class GoalConditionedConfig(PlayPolicyConfig):
         window_min_length: shortest training window in steps (Play-BC: 32; MCIL: 16).
         window_max_length: longest training window in steps (Play-BC: 64; MCIL: 32). A window that would
             run past its episode's end is cut there; its goal is its last real step.
-        goal_relabelling: ``"scene_events"`` (default, not in the paper): a training window starting at frame
-            t is relabelled with the peak of the next change of the scene after t (a drawer's final
-            opening, a button at its deepest, the block where it came to rest), found from the states alone
-            (:mod:`~lerobot_play.policies.common.scene_events`), and cut there when it would run past it;
-            frames with no such change within ``max_goal_ahead`` steps keep the paper's goal.
-            ``"window_end"``: the paper's hindsight relabelling only (the window's last real step).
-        max_goal_ahead: ``"scene_events"``: the farthest a relabelled goal may lie ahead of a window's
-            first frame (240 = the eval episode's length).
+        goal_relabelling: which later state a training window is relabelled with
+            (:mod:`~lerobot_play.policies.common.relabelling`). ``"attempts"`` (default, not in the paper):
+            windows start inside the operator's successful task attempts (the dataset's ``behaviour`` and
+            ``attempt_index`` columns) and their goal is that attempt's success state, at most
+            ``max_goal_ahead`` steps on; the window is cut there. ``"scene_events"``: the peak of the next
+            change of the scene, found from the states alone. ``"window_end"``: the paper's hindsight
+            relabelling (the window's last real step), the only one for data without attempts.
+        max_goal_ahead: the farthest a relabelled goal may lie ahead of a window's first frame (240 = the
+            eval episode's length).
         goal_lookahead: how far past a window the hindsight goal may lie: the goal is the state ``k`` steps
             after the window's last real step, ``k`` uniform in ``[0, goal_lookahead]`` and capped at the
             episode's last frame. 0 (default): the window's last step, the paper's relabelling. Larger
@@ -133,7 +132,7 @@ class GoalConditionedConfig(PlayPolicyConfig):
     input_clip: float = 10.0
 
     # Training windows (hindsight relabelled).
-    goal_relabelling: str = "scene_events"
+    goal_relabelling: str = "attempts"
     max_goal_ahead: int = 240
     window_min_length: int = 32
     window_max_length: int = 64

@@ -13,11 +13,9 @@
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import torch
 from torch import Tensor, nn
 
@@ -33,12 +31,10 @@ from lerobot_play.policies.common.goal_config import GoalConditionedConfig
 from lerobot_play.policies.common.goals import encode_input, goal_from_input, hindsight_goal, last_real_step
 from lerobot_play.policies.common.input_skip import make_input_skip
 from lerobot_play.policies.common.recurrent import RecurrentState
-from lerobot_play.policies.common.scene_events import next_event_goal_rows
+from lerobot_play.policies.common.relabelling import redraw_starts, relabelled_goal_rows
 from lerobot_play.policies.common.state_delta import StateDelta
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
 from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
-
-logger = logging.getLogger(__name__)
 
 ActionDistribution = DiscretizedLogisticMixture | FixedScaleGaussian
 """What a goal decoder's head returns: ``log_prob(x)`` (..., A) and ``select(mode, temperature)``."""
@@ -137,26 +133,20 @@ class GoalWindowSource:
 
     def __init__(self, config: GoalConditionedConfig, dataset_meta: Any, dataset_stats: dict | None) -> None:
         self.config = config
-        self.goal_rows: Tensor | None = None
-        on_raw = self._segment if config.goal_relabelling == "scene_events" else None
+        self.goal_rows: Tensor | None = None  # (N,) table row of each frame's relabelled goal, -1: none
+        self._starts: Tensor | None = None  # rows where windows may start ("attempts")
+
+        def relabel(table) -> None:
+            self.goal_rows = relabelled_goal_rows(
+                config.goal_relabelling, dataset_meta, table, config.state_keys, config.max_goal_ahead
+            )
+
+        on_raw = None if config.goal_relabelling == "window_end" else relabel
         self.table = load_frame_table(config, dataset_meta, dataset_stats, on_raw)
         if self.goal_rows is not None:
             self.goal_rows = self.goal_rows.to(self.table.episode_end.device)
-
-    def _segment(self, table) -> None:
-        """Each frame's next scene-event peak (:mod:`.scene_events`), from the raw states."""
-        states = torch.cat([table.columns[key] for key in self.config.state_keys], dim=-1).double().numpy()
-        rows = torch.arange(table.num_frames)
-        starts = (table.previous_rows(rows) == rows).numpy()
-        goal = next_event_goal_rows(states, starts, self.config.max_goal_ahead)
-        self.goal_rows = torch.from_numpy(goal)
-        logger.info(
-            "%s scene-event goals: %.1f %% of %d frames, median %d steps ahead",
-            self.config.type,
-            100.0 * float((goal >= 0).mean()),
-            table.num_frames,
-            int(np.median((goal - rows.numpy())[goal >= 0])) if (goal >= 0).any() else 0,
-        )
+            if config.goal_relabelling == "attempts":
+                self._starts = torch.nonzero(self.goal_rows >= 0).squeeze(1)
 
     def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
         """Windows starting at the batch's frames ``index`` (B,), each relabelled with a later state of its episode:
@@ -164,8 +154,13 @@ class GoalWindowSource:
         if INDEX_KEY not in batch:
             raise KeyError(f"{self.config.type} training batch needs the absolute frame index {INDEX_KEY!r}")
         cfg = self.config
+        index, kept = batch[INDEX_KEY], None
+        if self._starts is not None:  # windows start only inside successful attempts
+            index, kept = redraw_starts(
+                index, self.goal_rows, self._starts, self.table.first_index, generator
+            )
         win = self.table.windows(
-            batch[INDEX_KEY],
+            index,
             cfg.window_min_length,
             cfg.window_max_length,
             generator,
@@ -173,7 +168,12 @@ class GoalWindowSource:
             cfg.step_goal_horizon,
             self.goal_rows,
         )
-        check_table_matches(cfg.type, batch, {key: value[:, 0] for key, value in win.values.items()})
+        first = {key: value[:, 0] for key, value in win.values.items()}
+        if kept is not None:  # only the sampler's own frames can be checked against its batch
+            kept_cpu = kept.cpu()
+            batch = {key: value[kept_cpu] for key, value in batch.items() if key in first}
+            first = {key: value[kept] for key, value in first.items()}
+        check_table_matches(cfg.type, batch, first)
         states = state_input(cfg, win.values, window=True)  # (B, T, 19)
         goals = win.ahead if win.step_ahead is None else win.step_ahead
         goal = hindsight_goal(goals, cfg.goal_space, cfg.state_encoding, cfg.input_clip)  # (B, [T,] G)
