@@ -79,6 +79,8 @@ def check_table_matches(policy_type: str, batch: dict[str, Tensor], first: dict[
     for key, value in first.items():
         if key not in batch:
             continue
+        if value.numel() == 0:  # no frame of the batch to compare (every start was redrawn)
+            continue
         gap = (batch[key].to(value.device, value.dtype) - value).abs().max().item()
         if gap > TABLE_CHECK_ATOL:
             raise RuntimeError(
