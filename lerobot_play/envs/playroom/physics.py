@@ -95,9 +95,21 @@ class PlayroomPhysics:
         self._site_xpos = d.site_xpos
         self._site_xmat = d.site_xmat
         self._warning = d.warning
+        self._warning_number = d.warning.number  # a view: counts of each mjtWarning
+        self._ee_xpos = d.site_xpos[self.ee_site]
+        self._ee_xmat = d.site_xmat[self.ee_site]
+        self._latches = d.userdata[_LATCHES]
+        self._lights_u = d.userdata[_LIGHTS]
+        self._block_xyz = d.qpos[self.block_qadr : self.block_qadr + 3]
+        # qpos addresses of the observation's entries, for reads from one qpos.tolist()
+        self._obs_qadr = (int(self.finger_qadr[0]), int(self.finger_qadr[1]), self.block_qadr)
+        self._fixture_qadr_list = self._fixture_qadr.tolist()
         self._arm_q = d.qpos[self._arm_qslice]
         self._finger_q = d.qpos[self._finger_qslice]
+        arm_fingers = np.concatenate([self.arm_qadr, self.finger_qadr])
+        self._arm_finger_q = d.qpos[_contiguous(arm_fingers, "arm and finger qpos")]
         self._button_q = d.qpos[_contiguous(self.button_qadr, "button qpos")]
+        self._ctrl_targets = d.ctrl[self.ctrl_arm.start : self.ctrl_fingers.stop]
         self.reset_home()
 
     # ---------------------------------------------------------------- state
@@ -157,7 +169,9 @@ class PlayroomPhysics:
     def _update_buttons(self) -> None:
         u = self._userdata
         depths = self._button_q.tolist()
-        if max(depths) < layout.BUTTON_RELEASE_DEPTH and not any(u[_LATCHES].tolist()):
+        d0, d1, d2 = depths
+        up = layout.BUTTON_RELEASE_DEPTH
+        if d0 < up and d1 < up and d2 < up and not any(self._latches.tolist()):
             return  # fast path: every button up and re-armed
         for i in range(3):
             depth = depths[i]
@@ -181,14 +195,12 @@ class PlayroomPhysics:
 
     def instability(self) -> str:
         """Why the simulation is not trustworthy now ('' if it is): NaN, MuJoCo warnings, block out of scene."""
-        d = self.data
-        warnings = sum(self._warning.number.tolist())
+        warnings = sum(self._warning_number.tolist())
         if warnings != self._warnings_seen:
             self._warnings_seen = warnings
-            names = [mujoco.mjtWarning(i).name for i, n in enumerate(d.warning.number) if n > 0]
+            names = [mujoco.mjtWarning(i).name for i, n in enumerate(self._warning_number) if n > 0]
             return f"MuJoCo warnings {names}"
-        a = self.block_qadr
-        x, y, z = self._qpos[a : a + 3].tolist()
+        x, y, z = self._block_xyz.tolist()
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             return "non-finite block position"
         lo, hi = layout.SCENE_LOW, layout.SCENE_HIGH
@@ -206,17 +218,22 @@ class PlayroomPhysics:
     # ---------------------------------------------------------------- observation
     def read_observation(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> None:
         """Fill ``agent_pos`` (8,) and ``environment_state`` (11,) in place (any float dtype)."""
-        p = self._site_xpos[self.ee_site]
-        r = self._site_xmat[self.ee_site].tolist()  # row-major world-from-EE, as Python floats
+        agent_pos[:], environment_state[:] = self.observation_lists()
+
+    def observation_lists(self) -> tuple[list[float], list[float]]:
+        """The 8-D ``agent_pos`` and 11-D ``environment_state`` as Python floats (the per-step read)."""
+        q = self._qpos.tolist()
+        r = self._ee_xmat.tolist()  # row-major world-from-EE
         # relative to home: R_rel = R_ee @ diag(1, -1, -1) (negate columns 1 and 2)
         rel = (r[0], -r[1], -r[2], r[3], -r[4], -r[5], r[6], -r[7], -r[8])
-        agent_pos[0:3] = p
-        agent_pos[3:6] = _ee_euler_from_rowmajor(rel)  # the EE convention (state.ee_euler_to_matrix)
-        agent_pos[6:8] = self._finger_q
-        a = self.block_qadr
-        environment_state[0:3] = self._qpos[a : a + 3]
-        environment_state[3:6] = _quat_to_block_euler(self._qpos[a + 3 : a + 7])
-        environment_state[6:11] = self._qpos[self._fixture_qadr]
+        f0, f1, a = self._obs_qadr
+        agent = self._ee_xpos.tolist()
+        agent += _ee_euler_from_rowmajor(rel)  # the EE convention (state.ee_euler_to_matrix)
+        agent += (q[f0], q[f1])
+        env = q[a : a + 3]
+        env += _quat_to_block_euler(q[a + 3 : a + 7])
+        env += [q[i] for i in self._fixture_qadr_list]
+        return agent, env
 
     def observation_vector(self) -> np.ndarray:
         """The 19-D state vector (robot 8 + environment 11), float64."""
@@ -257,6 +274,10 @@ class PlayroomPhysics:
         """The 2 finger openings as a live view into ``qpos`` (do not write)."""
         return self._finger_q
 
+    def arm_finger_qpos_view(self) -> np.ndarray:
+        """The 7 arm joint angles then the 2 finger openings as a live view into ``qpos`` (do not write)."""
+        return self._arm_finger_q
+
     def set_arm(self, arm_qpos: np.ndarray, fingers: np.ndarray) -> None:
         """Place the arm (7 joints) and fingers (2 openings) at rest, with matching actuator targets."""
         d = self.data
@@ -270,6 +291,10 @@ class PlayroomPhysics:
         """Set the position-actuator targets of the 7 arm joints and 2 fingers."""
         self._ctrl[self.ctrl_arm] = arm_targets
         self._ctrl[self.ctrl_fingers] = finger_targets
+
+    def set_ctrl_targets(self, targets: list[float]) -> None:
+        """Set the 7 arm and 2 finger actuator targets from one sequence of 9 (arm first)."""
+        self._ctrl_targets[:] = targets
 
     def block_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Block centre position and (w, x, y, z) quaternion (copies)."""
@@ -310,7 +335,7 @@ class PlayroomPhysics:
 
     def lights_array(self) -> np.ndarray:
         """Red, green, blue light states as a new bool array."""
-        return self._userdata[_LIGHTS] > 0.5
+        return self._lights_u > 0.5
 
     def set_lights(self, lights: tuple[bool, bool, bool] | np.ndarray) -> None:
         """Switch the three lights (red, green, blue) on/off (does not press any button)."""
@@ -337,10 +362,8 @@ def _contiguous(addresses: np.ndarray, what: str) -> slice:
     return slice(start, start + len(addresses))
 
 
-def _quat_to_block_euler(q: np.ndarray) -> tuple[float, float, float]:
-    w, x, y, z = (
-        q.tolist() if isinstance(q, np.ndarray) else (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
-    )
+def _quat_to_block_euler(q: list[float]) -> tuple[float, float, float]:
+    w, x, y, z = q
     r = (
         1 - 2 * (y * y + z * z),
         2 * (x * y - w * z),
