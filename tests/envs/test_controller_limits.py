@@ -27,7 +27,7 @@ def _controller_at(
     physics.forward()
     controller = ctl_mod.DeltaEEController(physics)
     if clip_only:
-        controller._resolve_at_limits = lambda q: None
+        controller._resolve_at_limits = lambda q, dq, z: dq
     return physics, controller
 
 
@@ -41,7 +41,7 @@ def test_a_step_that_clips_no_joint_never_re_solves(monkeypatch):
     """Away from the stops the step is the plain damped-least-squares one (bit-identical to before)."""
     physics, controller = _controller_at(layout.HOME_ARM_QPOS)
 
-    def fail(q):
+    def fail(q, dq, z):
         raise AssertionError("re-solved a step that clips nothing")
 
     monkeypatch.setattr(controller, "_resolve_at_limits", fail)

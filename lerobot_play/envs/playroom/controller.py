@@ -42,17 +42,13 @@ MAX_JOINT_STEP = 0.25
 JOINT_LIMIT_MARGIN = 0.01
 """Joint targets stay this far inside the joint ranges (rad)."""
 
-_clip = np._core.umath.clip
-"""The ufunc ``np.clip`` ends in, without its Python wrappers."""
-_any = np.logical_or.reduce
-"""``ndarray.any`` of a bool vector without its Python wrapper."""
-
 
 class DeltaEEController:
     """Integrates delta actions into a Cartesian target and maps it to joint targets.
 
-    Written for speed (it runs every control step): preallocated buffers, MuJoCo's C quaternion and
-    Cholesky routines, and no per-step array allocation.
+    Written for speed (it runs every control step): the per-joint and per-axis arithmetic on Python
+    floats, numpy only for the three products with the Jacobian (the same BLAS calls as ever), MuJoCo's C
+    routines for the quaternion maths and the 6x6 Cholesky solve, and no per-step numpy allocation.
 
     Args:
         physics: the scene to control.
@@ -71,25 +67,34 @@ class DeltaEEController:
         self._qlo = physics.arm_range[:, 0] + JOINT_LIMIT_MARGIN
         self._qhi = physics.arm_range[:, 1] - JOINT_LIMIT_MARGIN
         self._q_home_scaled = NULL_SPACE_GAIN * layout.HOME_ARM_QPOS
+        self._limits = tuple(zip(self._qlo.tolist(), self._qhi.tolist(), strict=True))
+        self._home_scaled = self._q_home_scaled.tolist()
         self._err = np.zeros(6)
+        self._err_pos, self._err_rot = self._err[0:3], self._err[3:6]  # mju_rotVecQuat fills err_rot
         self._rhs = np.zeros(6)
         self._y = np.zeros(6)
         self._z = np.zeros(7)
         self._dq = np.zeros(7)
-        self._qt = np.zeros(7)
+        # buffers of the re-solve at the joint limits
+        self._jf = np.zeros((6, 7))
+        self._jv = np.zeros(6)
+        self._free_mask = np.zeros(7)
+        self._dq_fixed = np.zeros(7)
+        self._zf = np.zeros(7)
         self._quat = np.zeros(4)
         self._dquat = np.zeros(4)
-        self._tmp_quat = np.zeros(4)
         self._rot = np.zeros(3)
-        self._rot_world = np.zeros(3)
         self._axis = np.zeros(3)
-        self._ws_lo = layout.WORKSPACE_LOW.tolist()
-        self._ws_hi = layout.WORKSPACE_HIGH.tolist()
+        self._ws = tuple(zip(layout.WORKSPACE_LOW.tolist(), layout.WORKSPACE_HIGH.tolist(), strict=True))
         self._act_lo = ACTION_LOW.astype(np.float64).tolist()
         self._act_hi = ACTION_HIGH.astype(np.float64).tolist()
-        self.target_pos = np.zeros(3)
+        # live views into mjData (stable for the lifetime of physics.data)
+        self._ee_pos, self._ee_xmat = physics.ee_pos(), physics.ee_xmat()
+        self._arm_finger_q = physics.arm_finger_qpos_view()
+        self._targets = np.zeros(5)  # position target (3) and finger targets (2), read and written at once
+        self.target_pos = self._targets[0:3]
         self.target_quat = np.zeros(4)
-        self.finger_target = np.zeros(2)
+        self.finger_target = self._targets[3:5]
         self.reset()
 
     def reset(self) -> None:
@@ -111,108 +116,136 @@ class DeltaEEController:
             raise ValueError(f"action: expected finite values, got {a}")
         # clamp(v) = min(max(v, low), high), written out: Python 3.12's min/max cost ~10x a comparison
         a = [low if v < low else (high if v > high else v) for v, low, high in zip(a, lo, hi, strict=True)]
-        self._update_position_target(a)
+        q, targets = self._arm_finger_q.tolist(), self._targets.tolist()
+        self._update_position_target(a, targets)
         self._update_orientation_target(a)
-        self.physics.set_arm_ctrl(self._solve_ik(), self._update_finger_targets(a))
+        arm = self._solve_ik(q[0:7])
+        self._update_finger_targets(a, q[7:9], targets)
+        self._targets[:] = targets
+        self.physics.set_ctrl_targets(arm + targets[3:5])
 
-    def _update_position_target(self, a: list[float]) -> None:
-        """Integrate, clip to the workspace box, leash to the actual end-effector; fills err[0:3]."""
-        ee, t, err = self.physics.ee_pos(), self.target_pos, self._err
-        for i in range(3):  # each clamp below is min(max(v, lo), hi) for lo <= hi, bit for bit
-            e_i = float(ee[i])
-            v, lo, hi = t[i] + a[i], self._ws_lo[i], self._ws_hi[i]
+    def _update_position_target(self, a: list[float], targets: list[float]) -> None:
+        """Integrate, clip to the workspace box, leash to the actual end-effector (targets[0:3]); fills
+        err[0:3]."""
+        err = []
+        for i, (e_i, (lo, hi)) in enumerate(zip(self._ee_pos.tolist(), self._ws, strict=True)):
+            # each clamp below is min(max(v, lo), hi) for lo <= hi, bit for bit
+            v = targets[i] + a[i]
             v = lo if v < lo else (hi if v > hi else v)
             lo, hi = e_i - MAX_POS_LEAD, e_i + MAX_POS_LEAD
             v = lo if v < lo else (hi if v > hi else v)
-            t[i] = v
-            err[i] = v - e_i
+            targets[i] = v
+            err.append(v - e_i)
+        self._err_pos[:] = err
 
     def _update_orientation_target(self, a: list[float]) -> None:
         """Target = exp(w) * target (world-frame increment), leashed to the actual orientation; fills err[3:6]."""
-        quat, tq, tmp = self._quat, self.target_quat, self._tmp_quat
-        mujoco.mju_mat2Quat(quat, self.physics.ee_xmat())
+        quat, tq, rot = self._quat, self.target_quat, self._rot
+        mujoco.mju_mat2Quat(quat, self._ee_xmat)
         wx, wy, wz = a[3], a[4], a[5]
         angle = math.sqrt(wx * wx + wy * wy + wz * wz)
         if angle > 1e-12:
             axis = self._axis
-            axis[0], axis[1], axis[2] = wx / angle, wy / angle, wz / angle
+            axis[:] = (wx / angle, wy / angle, wz / angle)
             mujoco.mju_axisAngle2Quat(self._dquat, axis, angle)
-            mujoco.mju_mulQuat(tmp, self._dquat, tq)
-            tq[:] = tmp
-        rot = self._rot
+            mujoco.mju_mulQuat(tq, self._dquat, tq)  # in place: MuJoCo multiplies into a temporary
         mujoco.mju_subQuat(rot, tq, quat)  # target vs. current, in the end-effector frame
-        rx, ry, rz = float(rot[0]), float(rot[1]), float(rot[2])
+        rx, ry, rz = rot.tolist()
         rot_err = math.sqrt(rx * rx + ry * ry + rz * rz)
         if rot_err > MAX_ROT_LEAD:
             rot *= MAX_ROT_LEAD / rot_err
             tq[:] = quat
             mujoco.mju_quatIntegrate(tq, rot, 1.0)
-        mujoco.mju_rotVecQuat(self._rot_world, rot, quat)  # error in the world frame
-        self._err[3:6] = self._rot_world
+        mujoco.mju_rotVecQuat(self._err_rot, rot, quat)  # error in the world frame
 
-    def _solve_ik(self) -> np.ndarray:
-        """Joint targets q + dq, dq = z + J^T (J J^T + lambda^2 I)^-1 (e - J z), z = k (q_home - q)."""
-        p = self.physics
-        p.ee_jacobian(self._jacp, self._jacr)
-        j, jt, z, rhs, y, dq, qt = self._j, self._jt, self._z, self._rhs, self._y, self._dq, self._qt
-        q = p.arm_qpos_view()
-        np.multiply(q, -NULL_SPACE_GAIN, out=z)
-        z += self._q_home_scaled
+    def _solve_ik(self, q: list[float]) -> list[float]:
+        """Joint targets q + dq, dq = z + J^T (J J^T + lambda^2 I)^-1 (e - J z), z = k (q_home - q).
+
+        The element-wise steps run on Python floats: each is the one IEEE operation numpy did (an add, a
+        multiply or a clamp), so the targets are bit for bit those of the numpy form (recordings unchanged).
+        """
+        self.physics.ee_jacobian(self._jacp, self._jacr)
+        j, jt, z, rhs, y, dq, a6 = self._j, self._jt, self._z, self._rhs, self._y, self._dq, self._a
+        zl = [qi * -NULL_SPACE_GAIN + hi for qi, hi in zip(q, self._home_scaled, strict=True)]
+        z[:] = zl
         np.matmul(j, z, out=rhs)
         np.subtract(self._err, rhs, out=rhs)
-        a6 = self._a
         np.matmul(j, jt, out=a6)
         a6 += self._lam2_eye
         mujoco.mju_cholFactor(a6, 0.0)
         mujoco.mju_cholSolve(y, a6, rhs)
         np.matmul(jt, y, out=dq)
-        dq += z
-        # limited per step and kept inside the joint ranges (clip = max(min(x, hi), lo) for lo < hi)
-        _clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP, out=dq)
-        np.add(q, dq, out=qt)
-        if _any(qt > self._qhi) or _any(qt < self._qlo):
-            self._resolve_at_limits(q)
-            _clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP, out=dq)
-            np.add(q, dq, out=qt)
-        _clip(qt, self._qlo, self._qhi, out=qt)
+        # limited per step (clip = max(min(x, hi), lo) for lo < hi) and kept inside the joint ranges
+        step, qt, hit = [], [], False
+        for d, zi, qi, (lo, hi) in zip(dq.tolist(), zl, q, self._limits, strict=True):
+            d += zi
+            d = -MAX_JOINT_STEP if d < -MAX_JOINT_STEP else (MAX_JOINT_STEP if d > MAX_JOINT_STEP else d)
+            step.append(d)
+            t = qi + d
+            hit = hit or t > hi or t < lo
+            qt.append(t)
+        if not hit:
+            return qt  # inside the ranges: clipping to them would change nothing
+        m, qt = MAX_JOINT_STEP, []
+        for qi, d, (lo, hi) in zip(q, self._resolve_at_limits(q, step, zl), self._limits, strict=True):
+            t = qi + (-m if d < -m else (m if d > m else d))
+            qt.append(lo if t < lo else (hi if t > hi else t))
         return qt
 
-    def _resolve_at_limits(self, q: np.ndarray) -> None:
+    def _resolve_at_limits(self, q: list[float], dq: list[float], z: list[float]) -> list[float]:
         """Joints that the solution drives past their range stop at it; the others take over their share.
 
         Clipping those joints alone would leave part of the error uncorrected along a direction the IK
         never sees. Wrist bent to its stop with an orientation target beyond it, the hand then drifted
         with its leashed position target (after a failed stand-up in a 32-minute operator trace: 1.16 m
         above the desk, docs/playroom.md). Here the clamped joints' step is fixed at their limit, their
-        columns leave J and the rest is solved again (up to 7 rounds, one per joint). Fills ``self._dq``;
-        steps that clip nothing never come here.
-        """
-        j, dq, z = self._j, self._dq, self._z
-        free = np.ones(7, dtype=bool)
-        for _ in range(7):
-            qt = q + np.clip(dq, -MAX_JOINT_STEP, MAX_JOINT_STEP)
-            newly = free & ((qt > self._qhi) | (qt < self._qlo))
-            if not newly.any():
-                return
-            free &= ~newly
-            fixed = np.clip(qt, self._qlo, self._qhi) - q
-            dq_fixed = np.where(free, 0.0, np.where(newly, fixed, dq))
-            jf = j * free
-            zf = z * free
-            rhs = self._err - j @ dq_fixed - jf @ zf
-            a6 = jf @ jf.T + self._lam2_eye
-            mujoco.mju_cholFactor(a6, 0.0)
-            y = np.zeros(6)
-            mujoco.mju_cholSolve(y, a6, rhs)
-            dq[:] = np.where(free, jf.T @ y + zf, dq_fixed)
+        columns leave J and the rest is solved again (up to 7 rounds, one per joint). Takes the clipped
+        step ``dq`` and returns the new one; steps that clip nothing never come here.
 
-    def _update_finger_targets(self, a: list[float]) -> np.ndarray:
-        """Integrate, leash to the actual opening, clip to the finger range."""
-        f, fq = self.finger_target, self.physics.finger_qpos_view()
+        Per round, in numpy terms (and bit for bit: the element-wise steps on floats, the products with
+        J on the same BLAS calls and operands as that form): ``qt = q + clip(dq)``, ``newly = free &
+        (qt outside the range)``, ``free &= ~newly``, ``dq_fixed = where(free, 0, where(newly,
+        clip(qt, lo, hi) - q, dq))``, ``jf = j * free``, ``zf = z * free``, ``rhs = e - j @ dq_fixed -
+        jf @ zf``, ``y = (jf @ jf.T + lambda^2 I)^-1 rhs``, ``dq = where(free, jf.T @ y + zf, dq_fixed)``.
+        """
+        j, jf, rhs, a6, y = self._j, self._jf, self._rhs, self._a, self._y
+        m = MAX_JOINT_STEP
+        free = [True] * 7
+        for _ in range(7):
+            newly = []
+            for f, qi, d, (lo, hi) in zip(free, q, dq, self._limits, strict=True):
+                t = qi + (-m if d < -m else (m if d > m else d))
+                newly.append(f and (t > hi or t < lo))
+            if not any(newly):
+                return dq
+            free = [f and not n for f, n in zip(free, newly, strict=True)]
+            fixed = []  # dq_fixed
+            for f, n, qi, d, (lo, hi) in zip(free, newly, q, dq, self._limits, strict=True):
+                t = qi + (-m if d < -m else (m if d > m else d))
+                fixed.append(0.0 if f else ((lo if t < lo else (hi if t > hi else t)) - qi if n else d))
+            mask = [1.0 if f else 0.0 for f in free]
+            zf = [zi * w for zi, w in zip(z, mask, strict=True)]
+            self._free_mask[:] = mask
+            self._dq_fixed[:] = fixed
+            self._zf[:] = zf
+            np.multiply(j, self._free_mask, out=jf)
+            np.matmul(j, self._dq_fixed, out=self._jv)
+            np.subtract(self._err, self._jv, out=rhs)
+            np.matmul(jf, self._zf, out=self._jv)
+            np.subtract(rhs, self._jv, out=rhs)
+            np.matmul(jf, jf.T, out=a6)
+            a6 += self._lam2_eye
+            mujoco.mju_cholFactor(a6, 0.0)
+            mujoco.mju_cholSolve(y, a6, rhs)
+            np.matmul(jf.T, y, out=self._dq)
+            solved = self._dq.tolist()
+            dq = [s + w if f else d for s, w, f, d in zip(solved, zf, free, fixed, strict=True)]
+        return dq
+
+    def _update_finger_targets(self, a: list[float], fingers: list[float], targets: list[float]) -> None:
+        """Integrate, leash to the actual opening, clip to the finger range (targets[3:5])."""
         f_lo, f_hi = layout.FINGER_RANGE
-        for i in range(2):  # clamps as in _update_position_target
-            actual = float(fq[i])
-            v, lo, hi = f[i] + a[6 + i], actual - MAX_FINGER_LEAD, actual + MAX_FINGER_LEAD
+        for i, actual in enumerate(fingers):  # clamps as in _update_position_target
+            v, lo, hi = targets[3 + i] + a[6 + i], actual - MAX_FINGER_LEAD, actual + MAX_FINGER_LEAD
             v = lo if v < lo else (hi if v > hi else v)
-            f[i] = f_lo if v < f_lo else (f_hi if v > f_hi else v)
-        return f
+            targets[3 + i] = f_lo if v < f_lo else (f_hi if v > f_hi else v)
