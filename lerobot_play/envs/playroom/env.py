@@ -69,6 +69,7 @@ EE_PERTURB_SCENE_TOL = 0.002
 """Largest change of any environment-state entry (m or rad) a perturbation move may cause."""
 FREE_PLAY_DESCRIPTION = "free play"
 _RESET_OPTIONS = ("instance", "arm")
+_ACTION_SHAPE = (F.ACTION_DIM,)
 
 
 class PlayroomEnv(gym.Env):
@@ -286,9 +287,12 @@ class PlayroomEnv(gym.Env):
         self._start = self.physics.snapshot()
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (F.ACTION_DIM,):
-            raise ValueError(f"action: expected shape ({F.ACTION_DIM},), got {a.shape}")
+        if type(action) is np.ndarray and action.shape == _ACTION_SHAPE and action.dtype.char in "fd":
+            a = action  # float32/float64 as given: the controller reads them as the same Python floats
+        else:
+            a = np.asarray(action, dtype=np.float64)
+            if a.shape != _ACTION_SHAPE:
+                raise ValueError(f"action: expected shape ({F.ACTION_DIM},), got {a.shape}")
         self.controller.apply(a)  # raises ValueError on NaN/inf
         self.physics.step()
         self._elapsed += 1
@@ -307,11 +311,12 @@ class PlayroomEnv(gym.Env):
         return obs, float(success), terminated, truncated, self._info(success, reason)
 
     def _observe(self) -> dict:
-        vec = self._vec
-        self.physics.read_observation(vec[: F.STATE_DIM], vec[F.STATE_DIM :])
-        obs = {F.ENV_KEY_STATE: vec[: F.STATE_DIM].astype(np.float32)}
+        agent, env = self.physics.observation_lists()
+        if self._episode_task is not None:
+            self._vec[:] = agent + env  # float64, read by the task predicate in step()
+        obs = {F.ENV_KEY_STATE: np.array(agent, dtype=np.float32)}  # the same rounding as astype
         if self.obs_type != "pixels_agent_pos":
-            obs[F.ENV_KEY_ENV_STATE] = vec[F.STATE_DIM :].astype(np.float32)
+            obs[F.ENV_KEY_ENV_STATE] = np.array(env, dtype=np.float32)
         if self.include_goal:
             obs[F.ENV_KEY_GOAL] = self.goal.astype(np.float32)
         if self.obs_type.startswith("pixels"):
