@@ -70,6 +70,7 @@ EE_PERTURB_SCENE_TOL = 0.002
 FREE_PLAY_DESCRIPTION = "free play"
 _RESET_OPTIONS = ("instance", "arm")
 _ACTION_SHAPE = (F.ACTION_DIM,)
+_FLOAT32 = np.dtype(np.float32)
 
 
 class PlayroomEnv(gym.Env):
@@ -314,9 +315,9 @@ class PlayroomEnv(gym.Env):
         agent, env = self.physics.observation_lists()
         if self._episode_task is not None:
             self._vec[:] = agent + env  # float64, read by the task predicate in step()
-        obs = {F.ENV_KEY_STATE: np.array(agent, dtype=np.float32)}  # the same rounding as astype
+        obs = {F.ENV_KEY_STATE: np.array(agent, _FLOAT32)}  # the same rounding as astype
         if self.obs_type != "pixels_agent_pos":
-            obs[F.ENV_KEY_ENV_STATE] = np.array(env, dtype=np.float32)
+            obs[F.ENV_KEY_ENV_STATE] = np.array(env, _FLOAT32)
         if self.include_goal:
             obs[F.ENV_KEY_GOAL] = self.goal.astype(np.float32)
         if self.obs_type.startswith("pixels"):

@@ -10,6 +10,7 @@ userdata that holds the light states), which is what task instances store.
 from __future__ import annotations
 
 import math
+from operator import itemgetter
 from pathlib import Path
 
 import mujoco
@@ -103,7 +104,7 @@ class PlayroomPhysics:
         self._block_xyz = d.qpos[self.block_qadr : self.block_qadr + 3]
         # qpos addresses of the observation's entries, for reads from one qpos.tolist()
         self._obs_qadr = (int(self.finger_qadr[0]), int(self.finger_qadr[1]), self.block_qadr)
-        self._fixture_qadr_list = self._fixture_qadr.tolist()
+        self._fixture_entries = itemgetter(*self._fixture_qadr.tolist())
         self._arm_q = d.qpos[self._arm_qslice]
         self._finger_q = d.qpos[self._finger_qslice]
         arm_fingers = np.concatenate([self.arm_qadr, self.finger_qadr])
@@ -232,7 +233,7 @@ class PlayroomPhysics:
         agent += (q[f0], q[f1])
         env = q[a : a + 3]
         env += _quat_to_block_euler(q[a + 3 : a + 7])
-        env += [q[i] for i in self._fixture_qadr_list]
+        env += self._fixture_entries(q)
         return agent, env
 
     def observation_vector(self) -> np.ndarray:
