@@ -13,7 +13,7 @@ Goals (``--goal``):
 - ``attempt+hindsight:H``: attempt goals where there is one, hindsight goals elsewhere;
 - ``segment``: each frame gets the last state of its behaviour segment (any behaviour, success or not: the
   operator's segmentation only, no predicates), when at most ``--max_ahead`` frames away;
-- ``event``: the next scene-change peak (:mod:`lerobot_play.policies.common.scene_events`; no annotations).
+- ``event``: the next scene-change peak (``scene_events.py`` beside this script; no annotations).
 
     python experiments/goal_recipe/probe.py DATASET [DATASET ...] --goal=hindsight:240 --encoding=continuous \
         --steps=20000 --instances=10 --seed=0
@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 import torch
+from scene_events import next_event_goal_rows
 from torch import nn
 
 from lerobot_play.datasets import features as F  # noqa: N812
@@ -36,7 +37,6 @@ from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.envs.playroom.state import SceneState
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.envs.playroom.tasks import TASK_NAMES, get_task
-from lerobot_play.policies.common.scene_events import next_event_goal_rows
 from lerobot_play.policies.common.state_encoding import encode_state
 
 STEPS = 240

@@ -83,9 +83,10 @@ class GoalConditionedConfig(PlayPolicyConfig):
             (:mod:`~lerobot_play.policies.common.relabelling`). ``"attempts"`` (default, not in the paper):
             windows start inside the operator's successful task attempts (the dataset's ``behaviour`` and
             ``attempt_index`` columns) and their goal is that attempt's success state, at most
-            ``max_goal_ahead`` steps on; the window is cut there. ``"scene_events"``: the peak of the next
-            change of the scene, found from the states alone. ``"window_end"``: the paper's hindsight
-            relabelling (the window's last real step), the only one for data without attempts.
+            ``max_goal_ahead`` steps on; the window is cut there. ``"window_end"``: the paper's hindsight
+            relabelling (the window's last real step), also what data without attempts (cloned or random
+            play) gets. Goals at the peak of the next scene change, found from the states alone, did worse
+            than the paper's (experiments/goal_recipe).
         max_goal_ahead: the farthest a relabelled goal may lie ahead of a window's first frame (240 = the
             eval episode's length).
         goal_lookahead: how far past a window the hindsight goal may lie: the goal is the state ``k`` steps

@@ -5,8 +5,6 @@
 - ``"attempts"``: the success state of the frame's task attempt (:mod:`.attempt_goals`); windows start only
   at frames that have one (the sampler's other frames are redrawn among them). Data with no attempts at all
   (cloned or random play) falls back to ``"window_end"``.
-- ``"scene_events"``: the peak of the next scene change (:mod:`.scene_events`); frames without one keep the
-  window-end goal.
 """
 
 from __future__ import annotations
@@ -19,12 +17,11 @@ import torch
 from torch import Tensor
 
 from lerobot_play.policies.common.attempt_goals import attempt_goal_rows, read_attempt_columns
-from lerobot_play.policies.common.scene_events import next_event_goal_rows
 from lerobot_play.policies.common.windows import FrameTable
 
 logger = logging.getLogger(__name__)
 
-GOAL_RELABELLINGS = ("attempts", "scene_events", "window_end")
+GOAL_RELABELLINGS = ("attempts", "window_end")
 """Policy field ``goal_relabelling``."""
 
 
@@ -50,8 +47,6 @@ def relabelled_goal_rows(
                 meta.root,
             )
             return None
-    elif relabelling == "scene_events":
-        goal = next_event_goal_rows(states, episode_start, max_ahead)
     else:
         raise ValueError(f"goal_relabelling must be one of {GOAL_RELABELLINGS}, got {relabelling!r}")
     has = goal >= 0

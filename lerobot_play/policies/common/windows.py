@@ -181,7 +181,7 @@ class FrameTable:
         ``1..step_horizon`` steps after it (drawn last: the windows and ``ahead`` stay the same).
 
         ``goal_rows`` (N,) gives frames a relabelled goal (a table row later in the same episode, or -1 for
-        none; :mod:`~lerobot_play.policies.common.scene_events`): a window starting at such a frame is cut at
+        none; :mod:`~lerobot_play.policies.common.relabelling`): a window starting at such a frame is cut at
         its goal row when it would run past it, and ``ahead`` holds that goal; windows starting at frames
         without one keep the rules above.
         """

@@ -1,4 +1,5 @@
-"""Relabelling play by its scene changes: every frame's goal is the peak of the next change of the scene.
+"""Relabelling play by its scene changes (an experiment; it did worse than the paper's relabelling, see
+``probe.py --goal=event``): every frame's goal is the peak of the next change of the scene.
 
 Play is a sequence of things done to the scene (a drawer opened, the block carried, a button pressed),
 separated by arm motion that changes nothing. The paper's hindsight relabelling (the state 32-64 steps
