@@ -141,7 +141,7 @@ class LMPStageConfig(TrainStageConfig):
             "--policy.prior_hidden_size=64",
             "--policy.decoder_num_layers=1",
             "--policy.decoder_hidden_size=64",
-            "--policy.input_skip_size=64",
+            "--policy.goal_relabelling=attempts_or_window_end",
         ]
     )
     seeds: list[int] = field(default_factory=lambda: [0])

@@ -83,7 +83,9 @@ class GoalConditionedConfig(PlayPolicyConfig):
             (:mod:`~lerobot_play.policies.common.relabelling`). ``"attempts"`` (default, not in the paper):
             windows start inside the operator's successful task attempts (the dataset's ``behaviour`` and
             ``attempt_index`` columns) and their goal is that attempt's success state, at most
-            ``max_goal_ahead`` steps on; the window is cut there. ``"window_end"``: the paper's hindsight
+            ``max_goal_ahead`` steps on; the window is cut there. ``"attempts_or_window_end"``: attempt goals for
+            windows that start inside a successful attempt, the paper's goal for all others (every frame
+            trains, so cloned and random play count). ``"window_end"``: the paper's hindsight
             relabelling (the window's last real step), also what data without attempts (cloned or random
             play) gets. Goals at the peak of the next scene change, found from the states alone, did worse
             than the paper's (experiments/goal_recipe).

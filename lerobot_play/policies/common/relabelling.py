@@ -5,6 +5,9 @@
 - ``"attempts"``: the success state of the frame's task attempt (:mod:`.attempt_goals`); windows start only
   at frames that have one (the sampler's other frames are redrawn among them). Data with no attempts at all
   (cloned or random play) falls back to ``"window_end"``.
+- ``"attempts_or_window_end"``: attempt goals where a window starts inside a successful attempt, the window-end
+  goal everywhere else (no redraw): every frame trains, so data without attempts (cloned, random play) counts
+  as much as in the paper's relabelling.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from lerobot_play.policies.common.windows import FrameTable
 
 logger = logging.getLogger(__name__)
 
-GOAL_RELABELLINGS = ("attempts", "window_end")
+GOAL_RELABELLINGS = ("attempts", "attempts_or_window_end", "window_end")
 """Policy field ``goal_relabelling``."""
 
 
@@ -34,7 +37,7 @@ def relabelled_goal_rows(
     states = torch.cat([table.columns[key] for key in state_keys], dim=-1).double().numpy()
     frames = torch.arange(table.num_frames)
     episode_start = (table.previous_rows(frames) == frames).numpy()
-    if relabelling == "attempts":
+    if relabelling in ("attempts", "attempts_or_window_end"):
         columns = read_attempt_columns(meta, table.first_index, table.num_frames)
         goal = np.full(table.num_frames, -1, dtype=np.int64)
         if columns is not None:
