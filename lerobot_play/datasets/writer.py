@@ -38,6 +38,7 @@ predicate version in ``meta/info.json`` and the run log ``meta/provenance.json``
 from __future__ import annotations
 
 import contextlib
+import json
 import logging
 import math
 import shutil
@@ -236,6 +237,7 @@ class PlayDatasetWriter:
                 )
             else:
                 verify_for_append(self.root)  # a damaged dataset is refused before anything is written
+                self._refuse_other_versions()  # and one of other predicates / conventions too
                 self._resume_live()
                 self._published = (self._dataset.meta.total_episodes, self._dataset.meta.total_frames)
                 self._runs = P.read_runs(self.root)
@@ -243,6 +245,12 @@ class PlayDatasetWriter:
                 return
         self._create_live()
         self._start_run()
+
+    def _refuse_other_versions(self) -> None:
+        features = json.loads((self.root / "meta" / "info.json").read_text())["features"]
+        refusal = P.resume_refusal(self.root, features)
+        if refusal is not None:
+            raise ValueError(refusal)
 
     def _start_run(self) -> None:
         self._run.update(first_episode=self._published[0], episodes=0)
@@ -277,21 +285,6 @@ class PlayDatasetWriter:
         self._check_features(dataset.meta.features, dataset.meta.fps)
 
     def _check_features(self, stored: dict, fps: int) -> None:
-        stamp = P.stored_predicate_version({"features": stored})
-        ours = P.stored_predicate_version({"features": self.features})
-        if stamp is not None and stamp != ours:
-            raise ValueError(
-                f"cannot resume {self.root}: it was recorded under predicate_version={stamp!r}, expected "
-                f"{ours!r}; record into a new directory"
-            )
-        convention = P.stored_obs_convention_version({"features": stored})
-        ours = P.stored_obs_convention_version({"features": self.features})
-        if convention is not None and convention != ours:
-            raise ValueError(
-                f"cannot resume {self.root}: it was recorded under obs_convention_version={convention!r}, "
-                f"expected {ours!r} (the end-effector angles are composed differently); record into a new "
-                "directory"
-            )
         if fps != self.fps:
             raise ValueError(f"cannot resume {self.root}: it was recorded at fps={fps}, expected {self.fps}")
         for key, ft in self.features.items():

@@ -137,3 +137,77 @@ def test_play_stats_refuses_a_dataset_of_another_obs_convention(tmp_path):
     _stamp_v1(root)
     with pytest.raises(SystemExit, match=r"play-stats: .*obs_convention_version='playroom-obs-v1', expected"):
         play_stats.main([str(root)])
+
+
+def test_resume_refusal_names_the_file_and_the_way_out_and_changes_nothing(tmp_path):
+    import hashlib
+
+    root = tmp_path / "play"
+    _write(root, episodes=1)
+    _stamp_v1(root)
+    digest = {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(root.rglob("*")) if p.is_file()}
+    with pytest.raises(ValueError) as err:
+        PlayDatasetWriter(root, producer="unit", resume=True)
+    assert str(err.value) == (
+        f"cannot resume {root}: meta/info.json (features.producer.info) has "
+        "obs_convention_version='playroom-obs-v1', expected 'playroom-obs-v2' (its end-effector angles are "
+        "composed differently, docs/playroom.md); nothing was changed. Record into a new directory; datasets "
+        "are not converted (make-suite --convert is for suites and chains): re-record it (its commands are in "
+        "meta/provenance.json where it has one) or use the lerobot-play version that recorded it"
+    )
+    after = {p: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(root.rglob("*")) if p.is_file()}
+    assert after == digest and sorted(p.name for p in tmp_path.iterdir()) == ["play"]  # no live copy, no lock
+
+
+def test_training_refuses_an_obs_v1_dataset_in_one_line(tmp_path, monkeypatch):
+    from lerobot.datasets import LeRobotDatasetMetadata
+
+    from lerobot_play import config_checks
+    from lerobot_play.policies.common.training_table import load_frame_table
+    from lerobot_play.policies.play_bc import PlayBCConfig
+
+    root = tmp_path / "play"
+    _write(root, episodes=1)
+    _stamp_v1(root)
+    meta = LeRobotDatasetMetadata("local/play", root=root)
+    line = (
+        f"{root}: meta/info.json (features.producer.info) has obs_convention_version='playroom-obs-v1', "
+        "expected 'playroom-obs-v2' (its end-effector angles are composed differently, docs/playroom.md); "
+        "training play_bc takes this version's data only; datasets are not converted (make-suite --convert is "
+        "for suites and chains): re-record it (its commands are in meta/provenance.json where it has one) or "
+        "use the lerobot-play version that recorded it"
+    )
+    with pytest.raises(ValueError) as err:
+        load_frame_table(PlayBCConfig(push_to_hub=False), meta, meta.stats)
+    assert str(err.value) == line
+    monkeypatch.setattr(config_checks, "_exit_on_failure", True)  # as under lerobot-train
+    with pytest.raises(SystemExit) as stop:
+        load_frame_table(PlayBCConfig(push_to_hub=False), meta, meta.stats)
+    assert stop.value.code == f"error: {line}"
+
+
+def test_stock_merge_refuses_an_obs_v1_and_an_obs_v2_dataset(tmp_path):
+    """``lerobot-edit-dataset --operation.type=merge`` (which loads no plugin) stops in LeRobot's own feature
+    check, with its long ``Same features is expected`` line, before writing anything."""
+    from lerobot.datasets import LeRobotDataset
+    from lerobot.datasets.dataset_tools import merge_datasets
+
+    _write(tmp_path / "v1", episodes=1)
+    _stamp_v1(tmp_path / "v1")
+    _write(tmp_path / "v2", episodes=1)
+    sources = [LeRobotDataset(f"local/{n}", root=tmp_path / n) for n in ("v1", "v2")]
+    with pytest.raises(ValueError, match="^Same features is expected, but got features="):
+        merge_datasets(sources, output_repo_id="local/merged", output_dir=tmp_path / "merged")
+    assert not (tmp_path / "merged" / "meta" / "info.json").exists()
+
+
+def test_a_stock_recording_stamp_is_read_from_observation_state():
+    from lerobot_play.datasets.provenance import stamp_mismatch, stored_obs_convention_version
+
+    features = {
+        "observation.state": {"dtype": "float32", "shape": [19], "info": {PREDICATE_VERSION_KEY: "p"}}
+    }
+    assert stored_obs_convention_version({"features": features}) == "playroom-obs-v1"
+    assert stamp_mismatch(features).startswith(
+        "meta/info.json (features.observation.state.info) has predicate_version='p', expected"
+    )

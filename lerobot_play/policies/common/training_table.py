@@ -17,7 +17,9 @@ from lerobot.processor import NormalizerProcessorStep
 from lerobot.processor.converters import batch_to_transition, transition_to_batch
 from torch import Tensor
 
+from lerobot_play.config_checks import config_check
 from lerobot_play.datasets.features import ACTION
+from lerobot_play.datasets.provenance import check_dataset_stamp
 from lerobot_play.policies.common.play_config import PlayPolicyConfig
 from lerobot_play.policies.common.windows import FrameTable
 
@@ -52,7 +54,10 @@ def load_frame_table(
     on_raw: Callable[[FrameTable], None] | None = None,
 ) -> FrameTable:
     """Check the features, read the state and action columns into RAM and normalize them once;
-    ``on_raw(table)`` is called before normalizing (e.g. to segment the raw states)."""
+    ``on_raw(table)`` is called before normalizing (e.g. to segment the raw states). A dataset stamped with
+    other predicate or observation-convention versions is refused (one line under ``lerobot-train``)."""
+    root = getattr(dataset_meta, "root", "the dataset")
+    config_check(check_dataset_stamp)(dataset_meta.features, root, f"training {config.type}")
     check_dataset_features(config, dataset_meta.features)
     widths = {**config.state_dims, ACTION: config.action_dim}
     table = FrameTable.from_dataset_meta(dataset_meta, widths)
