@@ -8,6 +8,9 @@ the mapping to the play-dataset layout.
 
 A connected sim publishes itself under ``config.sim_id`` so that the ``play_operator`` teleoperator (which
 the Teleoperator API gives no observation) can read the scene it acts on.
+
+Connected by ``lerobot-record``, it stamps the dataset's provenance and refuses to resume one of other
+versions (:mod:`lerobot_play.robots.record_provenance`).
 """
 
 from __future__ import annotations
@@ -57,6 +60,7 @@ class PlayroomSim(Robot):
         self._rng = np.random.default_rng(config.seed)
         self._steps_since_reset = 0
         self._watch: StuckWatch | None = None
+        self._provenance = None
         self.reset_count = 0
 
     # ------------------------------------------------------------------ features
@@ -82,9 +86,11 @@ class PlayroomSim(Robot):
     # ------------------------------------------------------------------ lifecycle
     def connect(self, calibrate: bool = True) -> None:
         from lerobot_play.datasets.human_play import make_play_env
+        from lerobot_play.robots import record_provenance
 
         if self.is_connected:
             raise RuntimeError(f"{self} is already connected")
+        self._provenance = record_provenance.attach(self.config)  # refuses first: nothing started yet
         size = (self.config.image_size, self.config.image_size)
         self._env = make_play_env(tuple(self.config.render_cameras), size)
         self.reset_scene()
@@ -97,6 +103,9 @@ class PlayroomSim(Robot):
         """Nothing to configure in simulation."""
 
     def disconnect(self) -> None:
+        if self._provenance is not None:
+            self._provenance.close()
+            self._provenance = None
         if self._env is not None:
             self._env.close()
             self._env = None
