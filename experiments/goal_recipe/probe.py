@@ -124,6 +124,12 @@ def main() -> None:
     p.add_argument("--suites", default="neutral,play")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max_ahead", type=int, default=240)
+    p.add_argument(
+        "--windows",
+        type=int,
+        default=0,
+        help="batches of this many 32-64-frame windows (cut at their goal) instead of --batch i.i.d. frames",
+    )
     p.add_argument("--mix", type=float, default=0.0, help="share of frames given a hindsight goal instead")
     p.add_argument("--out", type=Path, default=None)
     args = p.parse_args()
@@ -173,7 +179,15 @@ def main() -> None:
     att_t = torch.as_tensor(att) if att is not None else None
     t0 = time.perf_counter()
     for step in range(1, args.steps + 1):
-        idx = rows_t[torch.randint(0, len(rows_t), (args.batch,), generator=gen)]
+        if args.windows:  # the policies' batches: whole windows from a few starts, cut at their goal
+            starts = rows_t[torch.randint(0, len(rows_t), (args.windows,), generator=gen)]
+            lengths = torch.randint(32, 65, starts.shape, generator=gen)
+            ends = torch.minimum(starts + lengths - 1, last_t[starts])
+            if att_t is not None:
+                ends = torch.where(att_t[starts] >= 0, torch.minimum(ends, att_t[starts]), ends)
+            idx = torch.cat([torch.arange(int(a), int(b) + 1) for a, b in zip(starts, ends, strict=True)])
+        else:
+            idx = rows_t[torch.randint(0, len(rows_t), (args.batch,), generator=gen)]
         goal = idx.clone()
         if horizon:
             k = torch.randint(1, horizon + 1, idx.shape, generator=gen)

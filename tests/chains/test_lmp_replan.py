@@ -26,6 +26,7 @@ TINY_LMP = {
     "window_min_length": 4,
     "window_max_length": 8,
     "drop_n_last_frames": 0,
+    "state_encoding": "raw",  # the tests' random states are not Playroom poses
     "device": "cpu",
     "push_to_hub": False,
 }
