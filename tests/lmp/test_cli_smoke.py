@@ -128,11 +128,7 @@ def test_config_files_parse_into_lerobot_train_configs(name):
     cfg = draccus.parse(TrainPipelineConfig, config_path=str(path), args=["--dataset.repo_id=local/x"])
     policy_type = name.split("_")[1]
     cpu = name.endswith("cpu")
-    assert (
-        cfg.policy.type == policy_type
-        and cfg.batch_size == (16 if cpu else 64)
-        and cfg.policy.push_to_hub is False
-    )
+    assert cfg.policy.type == policy_type and cfg.batch_size == 64 and cfg.policy.push_to_hub is False
     if cpu:  # the CPU recipe (docs/lmp.md)
         assert (cfg.policy.decoder_type, cfg.policy.action_head) == ("mlp", "gaussian")
         assert (cfg.policy.state_encoding, cfg.policy.goal_relabelling) == ("continuous", "attempts")

@@ -165,7 +165,8 @@ def test_config_files_parse_and_demo_is_the_default():
     assert paper.device == "cuda" and "2x1024" in paper.play_bc.capacities
     for cfg in (demo, cpu, paper):
         assert cfg.expected_minutes > 0 and cfg.description
-    assert json.loads((CONFIGS / "cpu.json").read_text())["expected_minutes"] <= 150
+    # an afternoon on 2 cores: 15 LMP models of the CPU recipe at 15-25 min each dominate it
+    assert json.loads((CONFIGS / "cpu.json").read_text())["expected_minutes"] <= 360
 
 
 @pytest.mark.parametrize(

@@ -1,0 +1,34 @@
+"""The LMP checkpoint committed under results/goal_recipe/ loads from a clean clone and acts in the Playroom."""
+
+from pathlib import Path
+
+import numpy as np
+
+from lerobot_play.datasets import features as F  # noqa: N812
+from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.suite import load_suite
+from lerobot_play.rollout.actors import PolicyActor
+
+CHECKPOINT = Path(__file__).resolve().parents[2] / "results" / "goal_recipe" / "lmp_cpu" / "pretrained_model"
+
+
+def test_committed_lmp_checkpoint_acts_from_a_suite_start():
+    actor = PolicyActor(CHECKPOINT, types=("lmp",))
+    config = actor.policy.config
+    assert (config.state_encoding, config.decoder_type, config.action_head) == (
+        "continuous",
+        "mlp",
+        "gaussian",
+    )
+    instance = load_suite()["push_green"][0]
+    env = PlayroomEnv(task="push_green", instances=[instance], max_episode_steps=40, render_mode=None)
+    obs, _ = env.reset(seed=0)
+    actor.reset(seed=0)
+    for _ in range(40):
+        action = actor.act_observation(obs)
+        assert action.shape == (F.ACTION_DIM,) and np.isfinite(action).all()
+        assert (action >= F.ACTION_LOW - 1e-6).all() and (action <= F.ACTION_HIGH + 1e-6).all()
+        obs, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
