@@ -128,7 +128,20 @@ def main() -> None:
         "--windows",
         type=int,
         default=0,
-        help="batches of this many 32-64-frame windows (cut at their goal) instead of --batch i.i.d. frames",
+        help="batches of this many windows of --window_lengths frames (cut at their goal) instead of --batch i.i.d. frames",
+    )
+    p.add_argument("--window_lengths", default="32-64", help="MIN-MAX frames of the --windows windows")
+    p.add_argument(
+        "--action_norm",
+        choices=["zscore", "minmax"],
+        default="zscore",
+        help="the regression target: z-scored actions, or the policies' MIN_MAX scaling to [-1, 1]",
+    )
+    p.add_argument(
+        "--action_noise",
+        type=float,
+        default=0.0,
+        help="acting: add N(0, this) in target units (a policy's sample)",
     )
     p.add_argument("--mix", type=float, default=0.0, help="share of frames given a hindsight goal instead")
     p.add_argument("--out", type=Path, default=None)
@@ -170,7 +183,11 @@ def main() -> None:
     enc = features(st, args.encoding, mean, std)
     delta = (enc - enc[torch.as_tensor(prev)]) * 10.0
     act = torch.tensor(actions, dtype=torch.float32)
-    a_mean, a_std = act.mean(0), act.std(0) + 1e-8
+    if args.action_norm == "zscore":
+        a_mean, a_std = act.mean(0), act.std(0) + 1e-8
+    else:
+        low, high = act.min(0).values, act.max(0).values
+        a_mean, a_std = (high + low) / 2, (high - low).clamp_min(1e-8) / 2
     y_all = (act - a_mean) / a_std
     model = Probe(3 * enc.shape[1], args.hidden, args.layers)
     opt = torch.optim.Adam(model.parameters(), args.lr)
@@ -181,7 +198,8 @@ def main() -> None:
     for step in range(1, args.steps + 1):
         if args.windows:  # the policies' batches: whole windows from a few starts, cut at their goal
             starts = rows_t[torch.randint(0, len(rows_t), (args.windows,), generator=gen)]
-            lengths = torch.randint(32, 65, starts.shape, generator=gen)
+            shortest, longest = (int(v) for v in args.window_lengths.split("-"))
+            lengths = torch.randint(shortest, longest + 1, starts.shape, generator=gen)
             ends = torch.minimum(starts + lengths - 1, last_t[starts])
             if att_t is not None:
                 ends = torch.where(att_t[starts] >= 0, torch.minimum(ends, att_t[starts]), ends)
@@ -214,7 +232,10 @@ def main() -> None:
         d = torch.zeros_like(e) if previous[0] is None else (e - previous[0]) * 10.0
         previous[0] = e
         with torch.no_grad():
-            a = model(torch.cat([e, d, g_enc])) * a_std + a_mean
+            y = model(torch.cat([e, d, g_enc]))
+            if args.action_noise > 0:
+                y = y + args.action_noise * torch.randn_like(y)
+            a = y * a_std + a_mean
         return np.clip(a.numpy(), F.ACTION_LOW, F.ACTION_HIGH).astype(np.float32)
 
     results = {"args": {k: str(v) for k, v in vars(args).items()}}
