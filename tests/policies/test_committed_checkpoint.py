@@ -1,8 +1,12 @@
 """The LMP checkpoint committed under results/goal_recipe/ loads from a clean clone and acts in the Playroom."""
 
+import json
 from pathlib import Path
 
 import numpy as np
+import pytest
+from draccus.utils import DecodingError
+from lerobot.configs.policies import PreTrainedConfig
 
 from lerobot_play.datasets import features as F  # noqa: N812
 from lerobot_play.envs.playroom.env import PlayroomEnv
@@ -32,3 +36,17 @@ def test_committed_lmp_checkpoint_acts_from_a_suite_start():
         if terminated or truncated:
             break
     env.close()
+
+
+def test_a_checkpoint_with_the_removed_goal_switches_names_them(tmp_path):
+    """Checkpoints saved before ``goal_lookahead`` / ``step_goal_horizon`` were removed (both 0) fail to load
+    with an error naming the two fields; deleting the two lines from config.json loads them (docs/lmp.md)."""
+    config = json.loads((CHECKPOINT / "config.json").read_text())
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / "config.json").write_text(json.dumps({**config, "goal_lookahead": 0, "step_goal_horizon": 0}))
+    with pytest.raises(
+        DecodingError, match="`goal_lookahead`, `step_goal_horizon` are not valid for LMPConfig"
+    ):
+        PreTrainedConfig.from_pretrained(old)
+    assert PreTrainedConfig.from_pretrained(CHECKPOINT).type == "lmp"

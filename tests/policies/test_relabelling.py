@@ -32,7 +32,7 @@ def test_windows_are_cut_at_their_relabelled_goal():
     starts = torch.tensor([0, 15, 19, 22, 35])
     win = table.windows(starts, 10, 10, goal_rows=goal_rows)
     assert win.lengths.tolist() == [10, 5, 1, 10, 10]
-    assert win.ahead["x"].squeeze(1).tolist() == [19, 19, 19, 45, 44]  # the goal, or the window end
+    assert win.goal["x"].squeeze(1).tolist() == [19, 19, 19, 45, 44]  # the goal, or the window end
 
 
 def test_attempt_goals_are_the_first_state_where_the_task_holds():

@@ -89,5 +89,3 @@ def test_bad_requests_name_the_problem(play_dataset, table):
         table.windows(torch.tensor([table.num_frames]), 3, 5)
     with pytest.raises(ValueError, match="min_length <= max_length"):
         table.windows(torch.tensor([0]), 6, 5)
-    with pytest.raises(ValueError, match="lookahead must be >= 0, got -2"):
-        table.windows(torch.tensor([0]), 3, 5, lookahead=-2)

@@ -91,15 +91,6 @@ class GoalConditionedConfig(PlayPolicyConfig):
             than the paper's (experiments/goal_recipe).
         max_goal_ahead: the farthest a relabelled goal may lie ahead of a window's first frame (240 = the
             eval episode's length).
-        goal_lookahead: how far past a window the hindsight goal may lie: the goal is the state ``k`` steps
-            after the window's last real step, ``k`` uniform in ``[0, goal_lookahead]`` and capped at the
-            episode's last frame. 0 (default): the window's last step, the paper's relabelling. Larger
-            values teach goals further ahead than one window (e.g. tasks longer than 64 steps) with the
-            same window cost.
-        step_goal_horizon: GCBC only (not in the paper): with ``H > 0`` every step of a training window gets
-            its own hindsight goal, the state ``k_t`` steps after it, ``k_t`` uniform in ``[1, H]`` and capped
-            at the episode's last frame, instead of one goal (the window's end) for the whole window. 0
-            (default): the paper's relabelling. Excludes ``goal_lookahead``.
         drop_n_last_frames: frames at the end of each episode that never start a window. Unset (None), it
             becomes ``window_min_length - 1`` (31 by default), so every window holds at least
             ``window_min_length`` real steps; set 0 to start windows everywhere (then short
@@ -139,8 +130,6 @@ class GoalConditionedConfig(PlayPolicyConfig):
     max_goal_ahead: int = 240
     window_min_length: int = 32
     window_max_length: int = 64
-    goal_lookahead: int = 0
-    step_goal_horizon: int = 0
     drop_n_last_frames: int | None = None
 
     # Acting.
@@ -190,13 +179,6 @@ class GoalConditionedConfig(PlayPolicyConfig):
         )
         for name in ("temperature", "optimizer_lr", "input_clip", "action_std"):
             self._check(name, getattr(self, name) > 0, "> 0")
-        self._check("goal_lookahead", self.goal_lookahead >= 0, ">= 0")
-        self._check("step_goal_horizon", self.step_goal_horizon >= 0, ">= 0")
-        if self.step_goal_horizon > 0 and self.goal_lookahead > 0:
-            raise ValueError(
-                f"{type(self).__name__}.step_goal_horizon={self.step_goal_horizon} and goal_lookahead="
-                f"{self.goal_lookahead}: expected at most one of them > 0 (per-step or per-window goals)"
-            )
         if self.drop_n_last_frames is None:
             self.drop_n_last_frames = self.window_min_length - 1
         self._check("drop_n_last_frames", self.drop_n_last_frames >= 0, ">= 0")

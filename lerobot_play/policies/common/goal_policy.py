@@ -47,8 +47,8 @@ class TrainingWindows:
     Attributes:
         states: (B, T, 19) states; padded slots repeat the last real step.
         actions: (B, T, A) actions.
-        goal: (B, G) the state (goal-space dims) at each window's last real step, or (B, T, G) one goal
-            per step (``step_goal_horizon``).
+        goal: (B, G) each window's goal (goal-space dims): the state at its last real step, or its
+            relabelled goal (``goal_relabelling``).
         is_pad: (B, T) bool, True on padded slots (never in the loss).
         previous: (B, 19) the state before each window's first step in its episode (its first state
             where the window starts the episode, or where no earlier frame is known).
@@ -150,7 +150,7 @@ class GoalWindowSource:
 
     def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
         """Windows starting at the batch's frames ``index`` (B,), each relabelled with a later state of its episode:
-        its last real state, or with ``goal_lookahead`` one up to that many steps further."""
+        its relabelled goal (``goal_relabelling``) or its last real state."""
         if INDEX_KEY not in batch:
             raise KeyError(f"{self.config.type} training batch needs the absolute frame index {INDEX_KEY!r}")
         cfg = self.config
@@ -160,13 +160,7 @@ class GoalWindowSource:
                 index, self.goal_rows, self._starts, self.table.first_index, generator
             )
         win = self.table.windows(
-            index,
-            cfg.window_min_length,
-            cfg.window_max_length,
-            generator,
-            cfg.goal_lookahead,
-            cfg.step_goal_horizon,
-            self.goal_rows,
+            index, cfg.window_min_length, cfg.window_max_length, generator, self.goal_rows
         )
         first = {key: value[:, 0] for key, value in win.values.items()}
         if kept is not None:  # only the sampler's own frames can be checked against its batch
@@ -175,8 +169,7 @@ class GoalWindowSource:
             first = {key: value[kept] for key, value in first.items()}
         check_table_matches(cfg.type, batch, first)
         states = state_input(cfg, win.values, window=True)  # (B, T, 19)
-        goals = win.ahead if win.step_ahead is None else win.step_ahead
-        goal = hindsight_goal(goals, cfg.goal_space, cfg.state_encoding, cfg.input_clip)  # (B, [T,] G)
+        goal = hindsight_goal(win.goal, cfg.goal_space, cfg.state_encoding, cfg.input_clip)  # (B, G)
         previous = state_input(cfg, win.previous, window=False)  # (B, 19)
         return TrainingWindows(
             states=states, actions=win.values[ACTION], goal=goal, is_pad=win.is_pad, previous=previous
@@ -238,8 +231,8 @@ class GoalConditionedDecoder(nn.Module):
             raise ValueError(
                 f"decoder built with latent_dim={self.latent_dim} got z={'None' if z is None else 'a plan'}"
             )
-        if states.dim() == 3:  # a per-step goal (B, T, G) is already on the time axis
-            extra = [e if e.dim() == 3 else e.unsqueeze(1).expand(-1, states.shape[1], -1) for e in extra]
+        if states.dim() == 3:
+            extra = [e.unsqueeze(1).expand(-1, states.shape[1], -1) for e in extra]
         return torch.cat([states, *extra], dim=-1)  # (B, [T,] S + G + Z)
 
     def forward(

@@ -4,10 +4,8 @@ Hindsight relabelling (LfP): any window of play is a demonstration of how to rea
 end, so the goal of a training window is the state at the window's **last real step**. Windows from
 :meth:`~lerobot_play.policies.common.windows.FrameTable.windows` are cut short where an episode ends and
 padded to the batch's longest window (padded slots repeat the last real frame); the goal is therefore
-read from ``WindowBatch.last`` (the gatherer's last-real-step values), never from slot ``T - 1``.
-With ``goal_lookahead = L > 0`` (not in the paper) the goal is read from ``WindowBatch.ahead`` instead:
-the state a random ``0..L`` steps after the window's last real step, inside the same episode, so that
-goals further away than one window (tasks longer than 64 steps) are seen in training.
+read from ``WindowBatch.goal``, which is the gatherer's last-real-step value (``WindowBatch.last``), never
+slot ``T - 1``, unless ``goal_relabelling`` (:mod:`.relabelling`) gave the window's first frame another goal.
 
 Goal spaces (config field ``goal_space``):
 
@@ -126,5 +124,5 @@ def goal_from_input(x: Tensor, goal_space: str, encoding: str) -> Tensor:
 
 
 def hindsight_goal(last_values: Mapping[str, Tensor], goal_space: str, encoding: str, clip: float) -> Tensor:
-    """Hindsight goal (..., G) from a window's goal-frame values ``{key: (..., D)}`` ((B, D) or (B, T, D))."""
+    """Hindsight goal (B, G) from the values ``{key: (B, D)}`` at each window's goal frame."""
     return goal_from_input(encode_input(full_state(last_values), encoding, clip), goal_space, encoding)

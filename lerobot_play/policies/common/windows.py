@@ -67,11 +67,8 @@ class WindowBatch:
         last: key -> (B, D) value at the last real step of each window (e.g. a hindsight goal).
         previous: key -> (B, D) value of the frame before each window's first step in its episode; the
             first step's own value where the window starts its episode.
-        ahead: key -> (B, D) value ``k`` frames after each window's last real step, ``k`` uniform in
-            ``[0, lookahead]`` and capped at the episode's last frame (``last`` itself for lookahead 0).
-        step_ahead: key -> (B, T, D) for every slot, the value ``k_t`` frames after that slot's frame,
-            ``k_t`` uniform in ``[1, step_horizon]`` and capped at the episode's last frame; None unless
-            ``step_horizon > 0``.
+        goal: key -> (B, D) value at each window's goal: its relabelled goal row where its first frame has
+            one (``goal_rows`` of :meth:`FrameTable.windows`), else ``last``.
     """
 
     values: dict[str, Tensor]
@@ -79,8 +76,7 @@ class WindowBatch:
     lengths: Tensor
     last: dict[str, Tensor]
     previous: dict[str, Tensor]
-    ahead: dict[str, Tensor]
-    step_ahead: dict[str, Tensor] | None = None
+    goal: dict[str, Tensor]
 
 
 class FrameTable:
@@ -168,69 +164,42 @@ class FrameTable:
         min_length: int,
         max_length: int,
         generator: torch.Generator | None = None,
-        lookahead: int = 0,
-        step_horizon: int = 0,
         goal_rows: Tensor | None = None,
     ) -> WindowBatch:
         """Windows starting at absolute frames ``index`` (B,), of random length in [min_length, max_length].
 
-        A window is cut short where its episode ends; the batch is padded to its longest window. With
-        ``lookahead > 0``, ``WindowBatch.ahead`` holds the frame a random ``0..lookahead`` steps after each
-        window's last real step (the lengths are drawn first, so lookahead 0 draws the same windows). With
-        ``step_horizon > 0``, ``WindowBatch.step_ahead`` holds, for every slot, the frame a random
-        ``1..step_horizon`` steps after it (drawn last: the windows and ``ahead`` stay the same).
+        A window is cut short where its episode ends; the batch is padded to its longest window.
 
         ``goal_rows`` (N,) gives frames a relabelled goal (a table row later in the same episode, or -1 for
         none; :mod:`~lerobot_play.policies.common.relabelling`): a window starting at such a frame is cut at
-        its goal row when it would run past it, and ``ahead`` holds that goal; windows starting at frames
-        without one keep the rules above.
+        its goal row when it would run past it, and ``WindowBatch.goal`` holds that goal; windows starting at
+        frames without one have their last real step as their goal.
         """
         if not 1 <= min_length <= max_length:
             raise ValueError(f"need 1 <= min_length <= max_length, got {min_length} and {max_length}")
-        if lookahead < 0:
-            raise ValueError(f"lookahead must be >= 0, got {lookahead}")
-        if step_horizon < 0:
-            raise ValueError(f"step_horizon must be >= 0, got {step_horizon}")
         rows = self._rows(index)  # (B,)
         device = rows.device
         wanted = torch.randint(min_length, max_length + 1, rows.shape, generator=generator, device="cpu")
         available = self.episode_end[rows] - self.first_index - rows  # (B,) frames left in the episode
         lengths = torch.minimum(wanted.to(device), available)  # (B,)
-        goal = None if goal_rows is None else goal_rows[rows]  # (B,) -1: no relabelled goal
-        if goal is not None:
-            lengths = torch.where(goal >= 0, torch.minimum(lengths, goal - rows + 1), lengths)
+        relabelled = None if goal_rows is None else goal_rows[rows]  # (B,) -1: no relabelled goal
+        if relabelled is not None:
+            lengths = torch.where(relabelled >= 0, torch.minimum(lengths, relabelled - rows + 1), lengths)
         steps = torch.arange(int(lengths.max()), device=device)  # (T,)
         is_pad = steps.unsqueeze(0) >= lengths.unsqueeze(1)  # (B, T)
         gather = rows.unsqueeze(1) + torch.minimum(steps.unsqueeze(0), (lengths - 1).unsqueeze(1))  # (B, T)
         last_rows = rows + lengths - 1  # (B,)
-        values = self._take(gather)  # (B, T, D)
         last = self._take(last_rows)  # (B, D)
-        prev_rows = self.previous_rows(rows)  # (B,)
-        previous = self._take(prev_rows)  # (B, D)
-        ahead, step_ahead = last, None
-        if lookahead > 0 or step_horizon > 0:
-            episode_last = self.episode_end[rows] - self.first_index - 1  # (B,) the episode's last row
-        if lookahead > 0:
-            extra = torch.randint(0, lookahead + 1, rows.shape, generator=generator, device="cpu").to(device)
-            ahead_rows = torch.minimum(last_rows + extra, episode_last)  # (B,)
-            ahead = self._take(ahead_rows)  # (B, D)
-        if goal is not None:
-            ahead = {
-                key: torch.where((goal >= 0).unsqueeze(-1), col[goal.clamp_min(0)], ahead[key])
-                for key, col in self.columns.items()
-            }  # (B, D)
-        if step_horizon > 0:
-            k = torch.randint(1, step_horizon + 1, gather.shape, generator=generator, device="cpu").to(device)
-            step_rows = torch.minimum(gather + k, episode_last.unsqueeze(1))  # (B, T)
-            step_ahead = self._take(step_rows)  # (B, T, D)
+        goal = last
+        if relabelled is not None:
+            goal = self._take(torch.where(relabelled >= 0, relabelled, last_rows))  # (B, D)
         return WindowBatch(
-            values=values,
+            values=self._take(gather),  # (B, T, D)
             is_pad=is_pad,
             lengths=lengths,
             last=last,
-            previous=previous,
-            ahead=ahead,
-            step_ahead=step_ahead,
+            previous=self._take(self.previous_rows(rows)),  # (B, D)
+            goal=goal,
         )
 
     def _take(self, rows: Tensor) -> dict[str, Tensor]:

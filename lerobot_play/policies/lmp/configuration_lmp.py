@@ -59,8 +59,3 @@ class LMPConfig(GoalConditionedConfig):
         self._check("kl_beta", self.kl_beta >= 0, ">= 0")
         self._check("kl_warmup_steps", self.kl_warmup_steps >= 0, ">= 0")
         self._check_choice("plan_selection", self.plan_selection, PLAN_SELECTIONS)
-        if self.step_goal_horizon != 0:
-            raise ValueError(
-                f"LMPConfig.step_goal_horizon={self.step_goal_horizon}: expected 0 (LMP's plan prior "
-                "p(z | s_0, s_g) needs one goal per window; per-step goals are for GCBC)"
-            )
