@@ -1,19 +1,28 @@
-"""Evaluation throughput: stock ``lerobot-eval`` of a CPU LMP vs the same episodes with a constant action.
+"""Evaluation throughput: stock ``lerobot-eval`` of a CPU LMP in one process and sharded over 2 processes,
+against the same episodes with a constant action.
 
-Three timings of the same episodes (``--tasks`` x ``--episodes`` of the neutral suite, ``--batch_size`` envs
-per task, 240 steps each unless the policy succeeds first), measured in one run:
+The same episodes (``--tasks`` x ``--episodes`` of the neutral suite, ``--batch_size`` envs per task, 240
+steps each unless the policy succeeds first, ``--seed=1000``), measured in one run:
 
 1. constant: LeRobot's own vector envs (``make_env``, in this process) stepped with the zero action, no
    policy: the env's cost, overview map included;
-2. stock eval: ``lerobot-eval`` of an LMP of the CPU size (``configs/train_lmp_cpu.json`` with the pipeline's
-   LMP overrides, trained for ``--train_steps`` on a short recording: the cost per step does not depend on
-   how well it acts), one process; its ``eval_info.json`` ``overall.eval_s`` (the rollouts, without start-up);
-3. the same with ``--eval.use_async_envs=true`` (one forkserver worker per env, so both cores step envs).
+2. one process: ``python -m lerobot_play.pipeline.eval_cli`` (stock ``lerobot_eval.main()``) of an LMP of the
+   CPU size (``configs/train_lmp_cpu.json`` with the pipeline's LMP overrides, trained for
+   ``--train_steps`` on a short recording: the cost per step does not depend on how well it acts). Timed
+   twice: its ``eval_info.json`` ``overall.eval_s`` (the rollouts only) and the wall time of the whole
+   command (interpreter start, imports, env and policy set-up, rollouts, ``eval_info.json``);
+3. sharded: ``python -m lerobot_play.cli eval --shards=2`` with the same flags (two ``eval_cli`` processes,
+   one torch thread each, half the tasks each, merged into one ``eval_info.json``): the wall time of the
+   whole command, both processes' start-up and the merge included. Its per-task results must equal the
+   one-process run's (checked; the benchmark fails otherwise).
 
-Prints the three times and steps/s, then ``eval_efficiency=<constant s / stock eval s>`` and, last,
-``eval_parallel_speedup=<stock eval s / async eval s>``.
+Every process runs with ``OMP_NUM_THREADS=1``. Prints the times, then ``eval_efficiency=<constant s /
+one-process eval_s>`` and, last, ``eval_parallel_speedup=<one-process wall s / sharded wall s>`` (wall time
+for both, so each side pays its process start-up). LeRobot's async envs (``--eval.use_async_envs=true``,
+``eval_parallel_speedup=0.166`` against one process in the last run that measured them) are timed only with
+``--async_envs``, as an extra line that is not part of the ratio.
 
-    .venv/bin/python benchmarks/eval_throughput.py [--tasks=all] [--episodes=20] [--batch_size=10]
+    .venv/bin/python benchmarks/eval_throughput.py [--tasks=all] [--episodes=20] [--batch_size=10] [--async_envs]
 """
 
 from __future__ import annotations
@@ -92,28 +101,26 @@ def constant_seconds(tasks: str, episodes: int, batch_size: int) -> tuple[float,
     return time.perf_counter() - start, steps
 
 
-def stock_eval_seconds(checkpoint: Path, out: Path, tasks: str, episodes: int, batch: int, async_envs: bool):
-    """``overall.eval_s`` and the env steps of stock ``lerobot-eval`` (no videos: LeRobot's main as the
-    pipeline runs it)."""
-    _run(
-        [
-            str(BIN / "python"),
-            "-m",
-            "lerobot_play.pipeline.eval_cli",
-            "--render_episodes=0",
-            f"--policy.path={checkpoint}",
-            "--env.type=playroom",
-            f"--env.task={tasks}",
-            f"--eval.n_episodes={episodes}",
-            f"--eval.batch_size={batch}",
-            f"--eval.use_async_envs={str(async_envs).lower()}",
-            "--policy.device=cpu",
-            "--seed=1000",
-            f"--output_dir={out}",
-        ]
-    )
-    info = json.loads((out / "eval_info.json").read_text())
-    return float(info["overall"]["eval_s"]), int(info["overall"]["n_episodes"])
+def _eval_flags(checkpoint: Path, out: Path, tasks: str, episodes: int, batch: int, async_envs: bool):
+    return [
+        "--render_episodes=0",
+        f"--policy.path={checkpoint}",
+        "--env.type=playroom",
+        f"--env.task={tasks}",
+        f"--eval.n_episodes={episodes}",
+        f"--eval.batch_size={batch}",
+        f"--eval.use_async_envs={str(async_envs).lower()}",
+        "--policy.device=cpu",
+        "--seed=1000",
+        f"--output_dir={out}",
+    ]
+
+
+def timed_eval(command: list[str], out: Path) -> tuple[float, dict]:
+    """Wall seconds of ``command`` (a whole eval, start-up included) and the ``eval_info.json`` it wrote."""
+    start = time.perf_counter()
+    _run(command)
+    return time.perf_counter() - start, json.loads((out / "eval_info.json").read_text())
 
 
 def main() -> None:
@@ -122,25 +129,35 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=20, help="episodes per task")
     parser.add_argument("--batch_size", type=int, default=10, help="envs per task")
     parser.add_argument("--train_steps", type=int, default=2)
+    parser.add_argument("--async_envs", action="store_true", help="also time LeRobot's async envs")
     args = parser.parse_args()
+    sizes = (args.tasks, args.episodes, args.batch_size)
+    python = [str(BIN / "python"), "-m"]
     with tempfile.TemporaryDirectory(prefix="eval_throughput_") as tmp:
         work = Path(tmp)
         checkpoint = make_checkpoint(work, args.train_steps)
-        const_s, steps = constant_seconds(args.tasks, args.episodes, args.batch_size)
-        sync_s, n = stock_eval_seconds(
-            checkpoint, work / "sync", args.tasks, args.episodes, args.batch_size, False
-        )
-        async_s, _ = stock_eval_seconds(
-            checkpoint, work / "async", args.tasks, args.episodes, args.batch_size, True
-        )
+        const_s, steps = constant_seconds(*sizes)
+        one_flags = _eval_flags(checkpoint, work / "one", *sizes, False)
+        one_s, one = timed_eval([*python, "lerobot_play.pipeline.eval_cli", *one_flags], work / "one")
+        two_flags = _eval_flags(checkpoint, work / "two", *sizes, False)
+        two_s, two = timed_eval([*python, "lerobot_play.cli", "eval", "--shards=2", *two_flags], work / "two")
+        if args.async_envs:
+            async_flags = _eval_flags(checkpoint, work / "async", *sizes, True)
+            async_s, _ = timed_eval([*python, "lerobot_play.pipeline.eval_cli", *async_flags], work / "async")
+    if two["per_task"] != one["per_task"]:
+        sys.exit("the sharded eval's per-task results differ from the one-process eval's")
+    n, eval_s = one["overall"]["n_episodes"], float(one["overall"]["eval_s"])
     print(
         f"{n} episodes, {steps} env steps with the constant action; cpus={os.cpu_count()} load={os.getloadavg()[0]:.1f}"
     )
-    print(f"constant action : {const_s:7.1f} s ({steps / const_s:,.0f} env steps/s)")
-    print(f"stock eval, sync: {sync_s:7.1f} s")
-    print(f"stock eval, async envs: {async_s:7.1f} s")
-    print(f"eval_efficiency={const_s / sync_s:.3f}")
-    print(f"eval_parallel_speedup={sync_s / async_s:.3f}")
+    print(f"constant action        : {const_s:7.1f} s ({steps / const_s:,.0f} env steps/s)")
+    print(f"one process, rollouts  : {eval_s:7.1f} s (overall.eval_s)")
+    print(f"one process, wall      : {one_s:7.1f} s")
+    print(f"2 shards, wall         : {two_s:7.1f} s (same per-task results)")
+    if args.async_envs:
+        print(f"async envs, wall       : {async_s:7.1f} s")
+    print(f"eval_efficiency={const_s / eval_s:.3f}")
+    print(f"eval_parallel_speedup={one_s / two_s:.3f}")
 
 
 if __name__ == "__main__":

@@ -36,6 +36,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "lerobot_play.scripts.env_server",
         "serve the Playroom with LeRobot's lerobot-env-server (remote lerobot-eval clients)",
     ),
+    "eval": (
+        "lerobot_play.scripts.eval",
+        "stock lerobot-eval with the tasks split over N processes (--shards), one eval_info.json",
+    ),
     "eval-report": (
         "lerobot_play.scripts.eval_report",
         "per-task success table + bar chart of a lerobot-eval run",

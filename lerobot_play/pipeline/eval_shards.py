@@ -1,0 +1,186 @@
+"""Sharded stock ``lerobot-eval``: the tasks split over N processes, their results merged into one
+``eval_info.json``.
+
+LeRobot's own parallel eval (``--eval.use_async_envs=true``) steps each env in a worker process and pays an
+IPC round trip per step, which on a CPU costs more than the Playroom step itself (6x slower than one
+process on 2 cores, ``docs/lerobot.md``). Here each process is a whole stock eval
+(``python -m lerobot_play.pipeline.eval_cli``, one torch thread) of a share of the tasks, so the processes
+only meet at the end: :func:`split_tasks` deals the tasks round-robin into groups of equal count (within
+one), shard ``i`` evaluates its group into ``<output_dir>/shards/<i>`` (log: ``eval.log`` there), and
+:func:`eval_sharded` merges their ``eval_info.json`` with :func:`~.eval_merge.merge_eval_infos` into
+``<output_dir>/eval_info.json``. Every shard gets the same flags and ``--seed``; ``eval_cli`` seeds each
+task on its own, so a task's episodes are those of a one-process run. A failed shard stops the others,
+and no ``eval_info.json`` is written.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lerobot_play.pipeline.eval_cli import OUTPUT_DIR_FLAG, TASK_DONE
+from lerobot_play.pipeline.eval_merge import merge_eval_infos
+
+TASK_FLAG = "--env.task="
+SHARDS_DIR = "shards"
+LOG_NAME = "eval.log"
+EVAL_INFO = "eval_info.json"
+DESCRIPTIONS = "task_descriptions.json"
+STOP_GRACE_S = 10.0
+"""How long a shard stopped after another one failed has to exit before it is killed."""
+
+
+class ShardError(RuntimeError):
+    """A shard exited with an error; the message is one line naming the shard, its tasks and its log."""
+
+
+def split_tasks(names: list[str], shards: int) -> list[list[str]]:
+    """``names`` dealt round-robin into ``min(shards, len(names))`` groups (sizes differ by at most one)."""
+    n = max(1, min(shards, len(names)))
+    return [names[i::n] for i in range(n)]
+
+
+@dataclass
+class Shard:
+    """One process of a sharded eval: its tasks, output folder, and (while it runs) its process."""
+
+    index: int
+    tasks: list[str]
+    out: Path
+    process: subprocess.Popen | None = None
+    log_offset: int = 0
+    pending: str = ""
+    done: list[str] = field(default_factory=list)
+
+    @property
+    def log(self) -> Path:
+        return self.out / LOG_NAME
+
+    def command(self, flags: list[str]) -> list[str]:
+        """``python -m lerobot_play.pipeline.eval_cli`` with ``flags``, this shard's tasks and folder."""
+        own = [f for f in flags if not f.startswith((TASK_FLAG, OUTPUT_DIR_FLAG))]
+        tasks = f"{TASK_FLAG}{','.join(self.tasks)}"
+        return [
+            sys.executable,
+            "-m",
+            "lerobot_play.pipeline.eval_cli",
+            *own,
+            tasks,
+            f"--output_dir={self.out}",
+        ]
+
+    def start(self, flags: list[str]) -> None:
+        self.out.mkdir(parents=True, exist_ok=True)
+        (self.out / EVAL_INFO).unlink(missing_ok=True)  # a stale result must never be merged
+        env = {**os.environ, "OMP_NUM_THREADS": "1"}
+        with self.log.open("wb") as log:
+            self.process = subprocess.Popen(
+                self.command(flags), stdout=log, stderr=subprocess.STDOUT, env=env
+            )
+
+    def finished_tasks(self) -> list[str]:
+        """The :data:`TASK_DONE` lines (``<task> <successes>/<episodes>``) written to the log since last read."""
+        with self.log.open("rb") as log:
+            log.seek(self.log_offset)
+            chunk = log.read()
+        self.log_offset += len(chunk)
+        *lines, self.pending = (self.pending + chunk.decode(errors="replace")).split("\n")
+        found = [
+            line[line.index(TASK_DONE) + len(TASK_DONE) :].strip() for line in lines if TASK_DONE in line
+        ]
+        self.done += found
+        return found
+
+    def failure(self, code: int) -> str:
+        """One line: this shard, its tasks, its exit code, the last line of its log, and the log's path."""
+        text = self.log.read_text(errors="replace").replace("\r", "\n")
+        last = next((line.strip() for line in reversed(text.splitlines()) if line.strip()), "(empty log)")
+        return f"shard {self.index} ({','.join(self.tasks)}) failed with exit code {code}: {last[:300]}; log: {self.log}"
+
+    def stop(self) -> None:
+        if self.process is None or self.process.poll() is not None:
+            return
+        self.process.terminate()
+        try:
+            self.process.wait(STOP_GRACE_S)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+
+
+def run_shards(shards: list[Shard], flags: list[str], report: Callable[[str], None], poll_s: float = 0.25):
+    """Run every shard at once, report each finished task; the wall seconds from the first start to the
+    last exit.
+
+    Raises:
+        ShardError: for the first shard that exits with an error (the others are stopped first).
+    """
+    total = sum(len(s.tasks) for s in shards)
+    start = time.perf_counter()
+    try:
+        for shard in shards:
+            shard.start(flags)
+        running = list(shards)
+        while running:
+            time.sleep(poll_s)
+            for shard in list(running):
+                code = shard.process.poll()
+                for line in shard.finished_tasks():
+                    done = sum(len(s.done) for s in shards)
+                    elapsed = time.perf_counter() - start
+                    report(f"[{done}/{total} tasks, {elapsed:.0f} s] shard {shard.index}: {line} successes")
+                if code is not None:
+                    running.remove(shard)
+                    if code != 0:
+                        raise ShardError(shard.failure(code))
+        return time.perf_counter() - start
+    finally:
+        for shard in shards:
+            shard.stop()
+
+
+def _atomic_write_json(path: Path, data: dict) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(data, indent=2))
+    os.replace(tmp, path)
+
+
+def eval_sharded(
+    flags: list[str], tasks: list[str], shards: int, output_dir: Path, report: Callable[[str], None] = print
+) -> dict:
+    """Evaluate ``tasks`` in ``shards`` processes of stock ``lerobot-eval`` with ``flags`` (their own
+    ``--env.task`` and ``--output_dir`` replace any in ``flags``); write and return the merged eval info.
+
+    Raises:
+        ShardError: when a shard fails; nothing is written to ``output_dir/eval_info.json``.
+    """
+    groups = split_tasks(tasks, shards)
+    runs = [Shard(i, group, output_dir / SHARDS_DIR / str(i)) for i, group in enumerate(groups)]
+    sizes = " + ".join(str(len(g)) for g in groups)
+    report(
+        f"{len(tasks)} tasks in {len(runs)} shards ({sizes}); logs: {output_dir / SHARDS_DIR}/<i>/{LOG_NAME}"
+    )
+    wall_s = run_shards(runs, flags, report)
+    infos = [json.loads((s.out / EVAL_INFO).read_text()) for s in runs]
+    merged = merge_eval_infos(infos, tasks, wall_s)
+    _merge_descriptions(runs, merged["per_task"], output_dir)
+    _atomic_write_json(output_dir / EVAL_INFO, merged)
+    return merged
+
+
+def _merge_descriptions(runs: list[Shard], per_task: list[dict], output_dir: Path) -> None:
+    """The shards' ``task_descriptions.json`` (stock: ``{"<group>_<id>": text}``) as one, in task order."""
+    descriptions: dict[str, str] = {}
+    for shard in runs:
+        if (shard.out / DESCRIPTIONS).is_file():
+            descriptions.update(json.loads((shard.out / DESCRIPTIONS).read_text()))
+    if descriptions:
+        order = {f"{t['task_group']}_{t['task_id']}": i for i, t in enumerate(per_task)}
+        ordered = dict(sorted(descriptions.items(), key=lambda kv: order.get(kv[0], len(order))))
+        _atomic_write_json(output_dir / DESCRIPTIONS, ordered)
