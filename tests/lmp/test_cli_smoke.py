@@ -132,5 +132,8 @@ def test_config_files_parse_into_lerobot_train_configs(name):
     if cpu:  # the CPU recipe (docs/lmp.md)
         assert (cfg.policy.decoder_type, cfg.policy.action_head) == ("mlp", "gaussian")
         assert (cfg.policy.state_encoding, cfg.policy.goal_relabelling) == ("continuous", "attempts")
+        assert cfg.policy.action_selection == "mean"  # the Gaussian's mean, not mean + N(0, action_std)
+        if policy_type == "lmp":
+            assert cfg.policy.plan_selection == "mean"
     assert cfg.policy.decoder_hidden_size == (256 if name.endswith("cpu") else 2048)
     assert cfg.policy.drop_n_last_frames == cfg.policy.window_min_length - 1

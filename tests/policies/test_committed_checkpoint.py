@@ -24,6 +24,7 @@ def test_committed_lmp_checkpoint_acts_from_a_suite_start():
         "mlp",
         "gaussian",
     )
+    assert (config.action_selection, config.plan_selection) == ("mean", "mean")
     instance = load_suite()["push_green"][0]
     env = PlayroomEnv(task="push_green", instances=[instance], max_episode_steps=40, render_mode=None)
     obs, _ = env.reset(seed=0)
