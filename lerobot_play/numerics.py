@@ -20,6 +20,7 @@ import glob
 import os
 import platform
 import re
+from collections.abc import Mapping
 from pathlib import Path
 
 NUMERICS_FLAG = "--numerics"
@@ -41,10 +42,10 @@ def _normalized(key: str, value: str | None) -> object:
     return value.strip().lower()
 
 
-def portable_env_active(environ: dict[str, str] | None = None) -> bool:
+def portable_env_active(environ: Mapping[str, str] | None = None) -> bool:
     """True when every :data:`PORTABLE_ENV` variable has its portable value in ``environ`` (default: ours)."""
-    environ = os.environ if environ is None else environ
-    return all(_normalized(k, environ.get(k)) == _normalized(k, v) for k, v in PORTABLE_ENV.items())
+    env: Mapping[str, str] = os.environ if environ is None else environ
+    return all(_normalized(k, env.get(k)) == _normalized(k, v) for k, v in PORTABLE_ENV.items())
 
 
 def split_numerics_flag(argv: list[str]) -> tuple[str, list[str]]:

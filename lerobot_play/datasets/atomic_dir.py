@@ -33,7 +33,7 @@ _AT_FDCWD = -100
 _RENAME_EXCHANGE = 2
 _OLD_SUFFIX = ".lerobot-play-old"
 
-_libc = None
+_libc: ctypes.CDLL | bool | None = None  # False: no libc here
 
 
 def _renameat2():

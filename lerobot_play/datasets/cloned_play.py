@@ -105,6 +105,8 @@ def generate_cloned_play(cfg: CloneConfig, make_env=None) -> dict:
         make_env: optional env factory taking the episode length (a test hook; default: ``PlayroomEnv``).
     """
     actor = cfg.actor()
+    if actor.policy_path is None:  # CloneConfig.actor() sets it
+        raise ValueError("cloned play needs a policy checkpoint (--policy.path)")
     return run(
         cfg.run_spec(actor, SOURCE, producer=checkpoint_producer(actor.policy_path), make_env=make_env)
     )

@@ -29,12 +29,15 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Protocol, cast
 
 import numpy as np
 
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.stuck_scene import StuckWatch
-from lerobot_play.datasets.writer import PlayDatasetWriter
+
+if TYPE_CHECKING:
+    from lerobot_play.envs.playroom.env import PlayroomEnv
 
 logger = logging.getLogger(__name__)
 
@@ -60,7 +63,7 @@ def stream_seed(seed: int, first_episode: int) -> int:
     return int(np.random.SeedSequence([int(seed), int(first_episode)]).generate_state(1)[0])
 
 
-def make_play_env(cameras: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)):
+def make_play_env(cameras: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)) -> PlayroomEnv:
     """A free-play Playroom (no task, no time limit) that keeps running through successes."""
     from lerobot_play.envs.playroom.env import PlayroomEnv
     from lerobot_play.envs.playroom.physics import CAMERAS
@@ -70,19 +73,65 @@ def make_play_env(cameras: tuple[str, ...] = (), image_size: tuple[int, int] = (
         obs_type="pixels_state" if cameras else "state",
         max_episode_steps=2**31 - 1,
         cameras=tuple(cameras) or CAMERAS[:1],
-        image_size=tuple(image_size),
+        image_size=image_size,  # PlayroomEnv checks it (2 ints) and keeps it as a tuple
         terminate_on_success=False,
     )
 
 
+class PlayWriter(Protocol):
+    """What :func:`record_play` writes into: a :class:`PlayDatasetWriter`, or a stand-in with its methods."""
+
+    @property
+    def camera_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def num_episodes(self) -> int: ...
+
+    def start_episode(self, seed: int) -> None: ...
+
+    def add_frame(
+        self,
+        state: np.ndarray,
+        environment_state: np.ndarray,
+        action: np.ndarray,
+        images: dict[str, np.ndarray] | None = None,
+        *,
+        behaviour: str | None = None,
+        attempt_index: int | None = None,
+    ) -> None: ...
+
+    def save_episode(self) -> int: ...
+
+    def discard_episode(self) -> None: ...
+
+
+class PlayOperatorLike(Protocol):
+    """What :func:`record_play` drives (a :class:`~lerobot_play.operators.play_operator.PlayOperator`)."""
+
+    @property
+    def new_behaviour(self) -> bool:
+        """True when the last action started a new behaviour."""
+        ...
+
+    def reset(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> None: ...
+
+    def act(self, agent_pos: np.ndarray, environment_state: np.ndarray) -> np.ndarray: ...
+
+
+class _Resyncable(PlayOperatorLike, Protocol):
+    """An operator that takes the controller's true position target back (for execution noise)."""
+
+    def sync_position_target(self, target: np.ndarray) -> None: ...
+
+
 def record_play(
-    writer: PlayDatasetWriter,
+    writer: PlayWriter,
     total_frames: int,
     episode_frames: int,
     seed: int,
     env=None,
-    operator_factory: Callable[[int], object] | None = None,
-    progress: Callable[[int], None] | None = None,
+    operator_factory: Callable[[int], PlayOperatorLike] | None = None,
+    progress: Callable[[int], object] | None = None,
     execution_noise: float = 0.0,
 ) -> RecordStats:
     """Record ``total_frames`` committed frames of operator play into ``writer``.
@@ -142,7 +191,7 @@ def record_play(
                 executed = action.copy()
                 executed[:3] += noise_rng.normal(0.0, execution_noise, 3)
                 obs, _, terminated, _, info = env.step(executed)
-                operator.sync_position_target(controller.target_pos)
+                cast(_Resyncable, operator).sync_position_target(controller.target_pos)  # checked above
             action = None
             n += 1
             watch.update(obs[F.ENV_KEY_ENV_STATE])

@@ -46,6 +46,7 @@ import signal
 import threading
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -55,6 +56,9 @@ from lerobot_play.datasets.arrow_columns import arrow_columns
 from lerobot_play.datasets.atomic_dir import recover_interrupted_swap, snapshot_tree, swap_into_place
 from lerobot_play.datasets.owned_paths import acquire_lock, clear_leftover, mark_owned, release_lock
 from lerobot_play.datasets.verify import verify_for_append
+
+if TYPE_CHECKING:
+    from lerobot.datasets import LeRobotDataset
 
 logger = logging.getLogger(__name__)
 
@@ -190,9 +194,9 @@ class PlayDatasetWriter:
         self._live = self.root.with_name(f".{self.root.name}.live")
         self._next = self.root.with_name(f".{self.root.name}.next")
         self._lock_path = self.root.with_name(f".{self.root.name}.lock")
-        self._lock_fd = self._acquire_lock()
+        self._lock_fd: int | None = self._acquire_lock()
         self._episode: dict | None = None
-        self._dataset = None
+        self._dataset: LeRobotDataset | None = None
         self._published = (0, 0)
         self._run = {
             "command": P.command_line(),
@@ -239,7 +243,8 @@ class PlayDatasetWriter:
                 verify_for_append(self.root)  # a damaged dataset is refused before anything is written
                 self._refuse_other_versions()  # and one of other predicates / conventions too
                 self._resume_live()
-                self._published = (self._dataset.meta.total_episodes, self._dataset.meta.total_frames)
+                meta = self._live_dataset().meta
+                self._published = (meta.total_episodes, meta.total_frames)
                 self._runs = P.read_runs(self.root)
                 self._start_run()
                 return
@@ -375,7 +380,7 @@ class PlayDatasetWriter:
             }
             for cam, img in images.items():
                 frame[F.OBS_IMAGES_PREFIX + cam] = img
-            self._dataset.add_frame(frame)
+            self._live_dataset().add_frame(frame)
         else:
             episode["rows"].append(state, environment_state, action)
             episode["behaviours"].append(behaviour)
@@ -394,22 +399,24 @@ class PlayDatasetWriter:
         Returns:
             The number of committed episodes.
         """
-        if not self.pending_frames:
+        episode = self._episode
+        if episode is None or not episode["frames"]:  # no pending_frames
             raise RuntimeError("save_episode() with no frames; call start_episode() and add_frame() first")
+        dataset = self._live_dataset()
         with _deferred_sigint():  # Ctrl-C during a commit takes effect right after it
-            with _sealed_save(self._dataset):
-                rows = self._episode["rows"]
-                self._dataset.save_episode(None if rows is None else self._episode_data(rows))
-            self._dataset.writer.close_writer()  # data shard footer
-            self._dataset.meta._close_writer()  # episodes-metadata shard footer (no public API for it)
+            with _sealed_save(dataset):
+                rows = episode["rows"]
+                dataset.save_episode(None if rows is None else self._episode_data(episode, rows))
+            dataset.writer.close_writer()  # data shard footer
+            dataset.meta._close_writer()  # episodes-metadata shard footer (no public API for it)
             self._episode = None
             self._publish()
         return self.num_episodes
 
-    def _episode_data(self, rows: _FrameRows) -> dict:
-        """The episode as LeRobot's per-frame ``add_frame`` would have buffered it (same values, same
-        types: ``save_episode`` stacks each column), built once from the frame rows."""
-        n, meta, episode = rows.n, self._dataset.meta, self._episode
+    def _episode_data(self, episode: dict, rows: _FrameRows) -> dict:
+        """The ``episode`` as LeRobot's per-frame ``add_frame`` would have buffered it (same values, same
+        types: ``save_episode`` stacks each column), built once from its frame ``rows``."""
+        n, meta = rows.n, self._live_dataset().meta
         # the keys in the order of LeRobot's own buffer
         data: dict = {"size": n, "task": [PLAY_TASK] * n, **{key: [] for key in meta.features}}
         data.update(
@@ -430,11 +437,18 @@ class PlayDatasetWriter:
         return data
 
     def _publish(self) -> None:
-        self._run["episodes"] = self._dataset.meta.total_episodes - self._run["first_episode"]
+        meta = self._live_dataset().meta
+        self._run["episodes"] = meta.total_episodes - self._run["first_episode"]
         P.write_runs(self._live, self._runs)
         snapshot_tree(self._live, self._next, _PUBLISHED_PARTS, _IMMUTABLE_PREFIXES)  # marked as ours
         swap_into_place(self._next, self.root)
-        self._published = (self._dataset.meta.total_episodes, self._dataset.meta.total_frames)
+        self._published = (meta.total_episodes, meta.total_frames)
+
+    def _live_dataset(self) -> LeRobotDataset:
+        """The open live dataset (None before opening and after :meth:`close`)."""
+        if self._dataset is None:
+            raise RuntimeError(f"the writer of {self.root} is not open (closed, or failed to open)")
+        return self._dataset
 
     def close(self) -> None:
         """Discard an unfinished episode, release the live copy and the lock. ``root`` stays as committed."""

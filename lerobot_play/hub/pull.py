@@ -96,6 +96,8 @@ def pull(
     with xet_policy(endpoint):
         api = HfApi(endpoint=endpoint, token=token)
         commit = api.repo_info(repo_id, repo_type=repo_type, revision=revision).sha
+        if commit is None:
+            raise RuntimeError(f"hub pull: {endpoint} named no commit for {repo_type} {repo_id}@{revision}")
         logger.info("hub pull: %s %s@%s from %s: commit %s", repo_type, repo_id, revision, endpoint, commit)
         target = (
             {"local_dir": str(local_dir)}

@@ -37,7 +37,7 @@ def hover(ctx: OperatorContext) -> Motion:
     """Hover over an object of interest for a moment, as if deciding what to do next."""
     rng, s = ctx.rng, ctx.scene
     points = [
-        xyz(*s.block_pos[:2], s.block_pos[2] + rng.uniform(0.08, 0.18)),
+        xyz(s.block_pos[0], s.block_pos[1], s.block_pos[2] + rng.uniform(0.08, 0.18)),
         xyz(*layout.BUTTON_XY[rng.integers(3)], rng.uniform(0.1, 0.2)),
         xyz(layout.DRAWER_HANDLE_X, layout.DRAWER_HOOK_Y_CLOSED - s.drawer, rng.uniform(0.08, 0.2)),
         xyz(layout.DOOR_HANDLE_X - 0.05, layout.DOOR_HANDLE_Y_CLOSED - s.door, rng.uniform(0.15, 0.25)),

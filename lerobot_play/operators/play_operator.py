@@ -95,9 +95,20 @@ class OperatorContext:
 
     mover: Mover
     rng: np.random.Generator
-    scene: SceneState | None = None
     followers: list[Mover] = field(default_factory=list)
     """Other movers that mirror the same controller while the behaviour runs (a task solver's own)."""
+    _scene: SceneState | None = field(default=None, init=False, repr=False)
+
+    @property
+    def scene(self) -> SceneState:
+        """The latest scene snapshot (set by the operator's ``reset`` and ``act``)."""
+        if self._scene is None:
+            raise RuntimeError("OperatorContext.scene: no scene yet; call PlayOperator.reset(...) first")
+        return self._scene
+
+    @scene.setter
+    def scene(self, scene: SceneState) -> None:
+        self._scene = scene
 
 
 Behaviour = Callable[[OperatorContext], Iterator[np.ndarray]]
@@ -220,15 +231,18 @@ class PlayOperator:
         return bool(self._seen_now)
 
     def _next(self) -> np.ndarray | None:
+        gen, last, start = self._gen, self._last, self._behaviour_start
+        if gen is None or last is None or start is None:
+            raise RuntimeError("PlayOperator._next: no behaviour in progress (_start starts one)")
         self._steps_in_behaviour += 1
-        if self._last.is_task and not self._succeeded and self._steps_in_behaviour % SUCCESS_CHECK_STEPS == 0:
-            self._seen_now.update(achieved_tasks(self._behaviour_start, self.ctx.scene))
+        if last.is_task and not self._succeeded and self._steps_in_behaviour % SUCCESS_CHECK_STEPS == 0:
+            self._seen_now.update(achieved_tasks(start, self.ctx.scene))
         if self._steps_in_behaviour > self._budget:
             # a chosen early stop is a partial attempt (maybe retried); running out of time is a failure
             self._finish(abandoned=self._abandoning)
             return None
         try:
-            return next(self._gen)
+            return next(gen)
         except StopIteration:
             self._finish(abandoned=False)
             return None
@@ -251,6 +265,8 @@ class PlayOperator:
 
     def _finish(self, abandoned: bool) -> None:
         self._gen = None
+        if self._behaviour_start is None:
+            raise RuntimeError("PlayOperator._finish: no behaviour in progress (_start starts one)")
         done = self._seen_now.union(achieved_tasks(self._behaviour_start, self.ctx.scene))
         if self.on_behaviour_end is not None and self._last is not None:
             last = self._last

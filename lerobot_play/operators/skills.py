@@ -104,7 +104,7 @@ def stand_up(ctx: OperatorContext) -> Motion:
     palm_side = np.cross(closing, [0.0, 0.0, 1.0])  # the palm ends up on +sign * palm_side
     towards_base = 1.0 if float(palm_side[:2] @ -m.ee[:2]) > 0.0 else -1.0
     sign = towards_base if rng.random() < STAND_UP_PALM_TO_BASE else -towards_base
-    yield from m.move_to(xyz(*m.ee[:2], STAND_UP_Z), draw_speed(rng), tol=0.02)
+    yield from m.move_to(xyz(m.ee[0], m.ee[1], STAND_UP_Z), draw_speed(rng), tol=0.02)
     m.levelling = False  # keep the wrist pitched until the block is let go and the hand is clear
     try:
         increment = sign * closing * (np.pi / 2) / STAND_UP_TURN_STEPS
@@ -115,7 +115,7 @@ def stand_up(ctx: OperatorContext) -> Motion:
             turned += 1
         ee_above_centre = float(m.ee[2] - ctx.scene.block_pos[2])  # the grasp point, now along the long axis
         release_z = layout.BLOCK_UPRIGHT_Z + ee_above_centre + STAND_UP_RELEASE_ABOVE
-        yield from m.move_to(xyz(*m.ee[:2], release_z), 0.1, tol=0.006, max_steps=75)
+        yield from m.move_to(xyz(m.ee[0], m.ee[1], release_z), 0.1, tol=0.006, max_steps=75)
         upright = ctx.scene.block_long_axis_up() >= STAND_UP_MIN_COS
         lowered = upright and float(ctx.scene.block_pos[2]) < layout.BLOCK_UPRIGHT_Z + STAND_UP_MAX_DROP
         if lowered:
@@ -133,5 +133,5 @@ def stand_up(ctx: OperatorContext) -> Motion:
         m.levelling = True
     m.yaw = m.ee_yaw
     yield from m.move_to(
-        xyz(*m.ee[:2], TRAVEL_Z), draw_speed(rng), tol=0.03, fingers=CLOSED if lowered else None
+        xyz(m.ee[0], m.ee[1], TRAVEL_Z), draw_speed(rng), tol=0.03, fingers=CLOSED if lowered else None
     )

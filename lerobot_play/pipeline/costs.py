@@ -100,8 +100,11 @@ def _config_factor(policy: str, config_path: str, overrides: list[str], device: 
             config = {}
     except (OSError, ValueError, AttributeError):
         config = {}
-    policy_cfg = config.get("policy") if isinstance(config.get("policy"), dict) else {}
-    accelerator = config.get("accelerator") if isinstance(config.get("accelerator"), dict) else {}
+    policy_cfg, accelerator = config.get("policy"), config.get("accelerator")
+    if not isinstance(policy_cfg, dict):
+        policy_cfg = {}
+    if not isinstance(accelerator, dict):
+        accelerator = {}
     try:
         skip = int(policy_cfg.get("input_skip_size", 0))
     except (TypeError, ValueError):
@@ -162,9 +165,9 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         default = 2048 if "paper" in cfg.lmp.config_path else 256
         hidden = _policy_int(cfg.lmp.overrides, "decoder_hidden_size", default)
         step = train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
-        p = cfg.lmp
-        factor = _config_factor("lmp", p.config_path, p.overrides, cfg.device)
-        return CLI_STARTUP_S + p.steps * step * factor  # threads: see TWO_THREAD_SPEEDUP
+        lmp = cfg.lmp
+        factor = _config_factor("lmp", lmp.config_path, lmp.overrides, cfg.device)
+        return CLI_STARTUP_S + lmp.steps * step * factor  # threads: see TWO_THREAD_SPEEDUP
     if group == "eval":
         from lerobot_play.envs.playroom.tasks import TASK_NAMES
 

@@ -130,6 +130,8 @@ def run_shards(shards: list[Shard], flags: list[str], report: Callable[[str], No
         while running:
             time.sleep(poll_s)
             for shard in list(running):
+                if shard.process is None:
+                    raise RuntimeError(f"shard {shard.index}: its process did not start")
                 code = shard.process.poll()
                 for line in shard.finished_tasks():
                     done = sum(len(s.done) for s in shards)

@@ -86,7 +86,7 @@ def _success_tables(success: dict) -> list[str]:
 
 def _paper_lines(success: dict, coverage: list[dict]) -> list[str]:
     paper = success["paper"]
-    by_added = {}
+    by_added: dict[str | None, list[dict]] = {}
     for c in success["conditions"]:
         if not c["variant"]:
             by_added.setdefault(c["added"], []).append(c)

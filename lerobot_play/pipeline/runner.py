@@ -73,11 +73,15 @@ def log_path(stage: Stage) -> Path:
 
 def _run_command(stage: Stage, decision: Decision, cfg: PipelineConfig, out: Path, say) -> None:
     command = stage.command
-    resumable = stage.resume_command is not None and stage.output.exists()
-    if stage.group.startswith("train") and not Path(stage.resume_command[1].split("=", 1)[1]).is_file():
-        resumable = False  # lerobot-train resumes from a checkpoint; none was saved yet
-    if decision is Decision.RESUME and resumable:
-        command = stage.resume_command
+    resume = stage.resume_command
+    resumable = resume is not None and stage.output.exists()
+    if stage.group.startswith("train"):
+        if resume is None:  # the train stages are built with one (stages.py)
+            raise ValueError(f"stage {stage.name!r}: a train stage without a resume command")
+        if not Path(resume[1].split("=", 1)[1]).is_file():
+            resumable = False  # lerobot-train resumes from a checkpoint; none was saved yet
+    if decision is Decision.RESUME and resumable and resume is not None:
+        command = resume
         say(f"  resuming {stage.name} with its own resume: {shlex.join(command)}")
     else:
         clear_output(stage.output, out)

@@ -19,6 +19,7 @@ import fnmatch
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import overload
 
 from lerobot_play.pipeline.config import PipelineConfig, resolve_config_file
 from lerobot_play.pipeline.executors import merge_command, planned_shard_roots
@@ -87,6 +88,10 @@ def _fmt_hours(hours: float) -> str:
     return f"{hours:g}h"
 
 
+@overload
+def _portable(value: dict, out: Path) -> dict: ...
+@overload
+def _portable(value: object, out: Path) -> object: ...
 def _portable(value: object, out: Path) -> object:
     """``value`` with the results folder replaced by ``$OUT`` (lists/dicts recursively)."""
     if isinstance(value, str):

@@ -16,7 +16,7 @@ versions (:mod:`lerobot_play.robots.record_provenance`).
 from __future__ import annotations
 
 import logging
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from lerobot.robots.robot import Robot
@@ -24,6 +24,10 @@ from lerobot.robots.robot import Robot
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.stuck_scene import StuckWatch
 from lerobot_play.robots.config_playroom_sim import PlayroomSimConfig
+
+if TYPE_CHECKING:
+    from lerobot_play.envs.playroom.env import PlayroomEnv
+    from lerobot_play.robots.record_provenance import RecordProvenance
 
 logger = logging.getLogger(__name__)
 
@@ -55,12 +59,12 @@ class PlayroomSim(Robot):
         super().__init__(config)
         self.config = config
         self.cameras: dict = {}  # lerobot-record reads len(robot.cameras); rendered images need no camera objects
-        self._env = None
+        self._env: PlayroomEnv | None = None
         self._obs: dict | None = None
         self._rng = np.random.default_rng(config.seed)
         self._steps_since_reset = 0
         self._watch: StuckWatch | None = None
-        self._provenance = None
+        self._provenance: RecordProvenance | None = None
         self.reset_count = 0
 
     # ------------------------------------------------------------------ features
@@ -115,7 +119,7 @@ class PlayroomSim(Robot):
     # ------------------------------------------------------------------ I/O
     def reset_scene(self) -> None:
         """Start a new free-play scene (seeded from ``config.seed``, in sequence)."""
-        self._obs, _ = self._env.reset(seed=int(self._rng.integers(2**31)))
+        self._obs, _ = self._connected_env().reset(seed=int(self._rng.integers(2**31)))
         self._steps_since_reset = 0
         self._watch = StuckWatch(self._obs[F.ENV_KEY_ENV_STATE])
         self.reset_count += 1
@@ -123,28 +127,30 @@ class PlayroomSim(Robot):
     @property
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         """The latest (agent_pos (8,), environment_state (11,)) of the scene."""
-        self._require_connected()
-        return self._obs[F.ENV_KEY_STATE], self._obs[F.ENV_KEY_ENV_STATE]
+        obs = self._latest_obs()
+        return obs[F.ENV_KEY_STATE], obs[F.ENV_KEY_ENV_STATE]
 
     def get_observation(self) -> dict[str, Any]:
         agent_pos, env_state = self.state
         values = np.concatenate([agent_pos, env_state]).tolist()
         obs: dict[str, Any] = dict(zip(F.FULL_STATE_NAMES, values, strict=True))
         for cam in self.config.render_cameras:
-            obs[cam] = self._obs[F.ENV_KEY_PIXELS][cam]
+            obs[cam] = self._latest_obs()[F.ENV_KEY_PIXELS][cam]
         return obs
 
     def send_action(self, action: dict[str, Any]) -> dict[str, Any]:
-        self._require_connected()
+        env = self._connected_env()
         missing = [k for k in F.ACTION_NAMES if k not in action]
         if missing:
             raise ValueError(f"action is missing {missing}; expected keys {list(F.ACTION_NAMES)}")
         vec = np.array([float(action[k]) for k in F.ACTION_NAMES], dtype=np.float32)
         vec = np.clip(vec, F.ACTION_LOW, F.ACTION_HIGH)
-        self._obs, _, terminated, _, _ = self._env.step(vec)
+        self._obs, _, terminated, _, _ = env.step(vec)
         self._steps_since_reset += 1
         stuck = ""
         if self.config.stuck_reset:
+            if self._watch is None:  # reset_scene() sets it
+                raise RuntimeError(f"{self}: no scene yet; call connect() first")
             self._watch.update(self._obs[F.ENV_KEY_ENV_STATE])
             stuck = self._watch.stuck()
         auto = self.config.auto_reset_steps
@@ -157,3 +163,15 @@ class PlayroomSim(Robot):
     def _require_connected(self) -> None:
         if not self.is_connected:
             raise RuntimeError(f"{self} is not connected; call connect() first")
+
+    def _connected_env(self) -> PlayroomEnv:
+        if self._env is None:
+            raise RuntimeError(f"{self} is not connected; call connect() first")
+        return self._env
+
+    def _latest_obs(self) -> dict:
+        """The latest env observation (``connect()`` resets the scene, so there is one once connected)."""
+        self._require_connected()
+        if self._obs is None:
+            raise RuntimeError(f"{self}: no observation yet; call connect() first")
+        return self._obs

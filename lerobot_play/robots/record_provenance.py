@@ -27,6 +27,7 @@ from __future__ import annotations
 import logging
 import sys
 from pathlib import Path
+from types import FrameType
 from typing import Any
 
 from lerobot_play.config_checks import config_check
@@ -40,7 +41,7 @@ _STAMPED_FEATURE = "observation.state"
 
 def _find_record_call() -> tuple[Any, Any] | None:
     """``(dataset, cfg)`` of the stock ``lerobot-record`` ``record()`` call up the stack, or None."""
-    frame = sys._getframe(1)
+    frame: FrameType | None = sys._getframe(1)
     while frame is not None:
         if frame.f_code.co_name == "record" and frame.f_globals.get("__name__") == _RECORD_MODULE:
             dataset, cfg = frame.f_locals.get("dataset"), frame.f_locals.get("cfg")

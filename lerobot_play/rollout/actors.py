@@ -35,9 +35,14 @@ class ActorSpec:
     def build(self):
         """The actor this spec describes."""
         if self.kind == "policy":
-            overrides = {} if self.temperature is None else {"temperature": self.temperature}
-            return PolicyActor(self.policy_path, **overrides)
+            if self.policy_path is None:
+                raise ValueError("actor kind 'policy': expected a policy_path")
+            if self.temperature is None:
+                return PolicyActor(self.policy_path)
+            return PolicyActor(self.policy_path, temperature=self.temperature)
         if self.kind == "random":
+            if self.action_stats is None:
+                raise ValueError("actor kind 'random': expected action_stats")
             s = {k: np.asarray(v, dtype=np.float64) for k, v in self.action_stats.items()}
             return RandomActor(mean=s["mean"], std=s["std"], low=s["min"], high=s["max"])
         raise ValueError(f"actor kind: expected 'policy' or 'random', got {self.kind!r}")
@@ -93,7 +98,11 @@ class PolicyActor:
         for name, value in overrides.items():
             if not hasattr(config, name):
                 raise ValueError(f"{name}={value!r}: policy type {config.type!r} has no {name}")
-            setattr(config, name, float(value) if name == "temperature" else value)
+            if name == "temperature":
+                if not isinstance(value, int | float):  # only None gets past the check above
+                    raise TypeError(f"temperature: expected a number, got {value!r}")
+                value = float(value)
+            setattr(config, name, value)
         if overrides:
             config.__post_init__()  # re-validate the config with the overrides
         self.policy = get_policy_class(config.type).from_pretrained(path, config=config)

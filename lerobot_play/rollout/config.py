@@ -120,8 +120,11 @@ class RolloutConfig:
 
     def run_spec(self, actor: ActorSpec, source: str, producer: str, make_env=None) -> RunSpec:
         """The :class:`RunSpec` of these flags for ``actor``."""
+        rank, world_size = self.rank, self.world_size
+        if rank is None or world_size is None:  # __post_init__ reads them from RANK / WORLD_SIZE
+            raise ValueError("rank, world_size: not set")
         plan = RolloutPlan.from_duration(
-            self.hours, self.episode_seconds, self.seed, self.world_size * self.workers, self.num_envs
+            self.hours, self.episode_seconds, self.seed, world_size * self.workers, self.num_envs
         )
         extra = {} if make_env is None else {"make_env": make_env}
         return RunSpec(
@@ -132,8 +135,8 @@ class RolloutConfig:
             producer=producer,
             start_states=self.start_states(),
             num_workers=self.workers,
-            rank=self.rank,
-            world_size=self.world_size,
+            rank=rank,
+            world_size=world_size,
             resume=self.resume,
             env_threads=self.env_threads,
             merge=self.merge,

@@ -12,16 +12,32 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from lerobot_play.datasets import features as F
 
-EnvFactory = Callable[[], object]
+if TYPE_CHECKING:
+    from lerobot_play.envs.playroom.env import PlayroomEnv
+    from lerobot_play.envs.playroom.physics import PlayroomPhysics
+
+
+class BatchEnv(Protocol):
+    """What an :class:`EnvBatch` uses of its envs (and its start-state source calls ``reset`` on)."""
+
+    physics: PlayroomPhysics
+
+    def step(self, action): ...
+
+    def close(self) -> None: ...
+
+
+EnvFactory = Callable[[], BatchEnv]
 """Builds one free-play ``PlayroomEnv`` (or a wrapper with the same ``reset``/``step``/``physics``)."""
 
 
-def make_playroom_env(episode_steps: int) -> object:
+def make_playroom_env(episode_steps: int) -> PlayroomEnv:
     """A free-play state-only ``PlayroomEnv`` whose episodes last ``episode_steps`` control steps."""
     from lerobot_play.envs.playroom.env import PlayroomEnv
 

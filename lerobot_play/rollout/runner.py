@@ -21,12 +21,13 @@ import logging
 import multiprocessing as mp
 import shutil
 import time
+from collections.abc import Callable
 from concurrent.futures import FIRST_EXCEPTION, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from lerobot_play.rollout.actors import ActorSpec
-from lerobot_play.rollout.env_batch import make_playroom_env
+from lerobot_play.rollout.env_batch import BatchEnv, make_playroom_env
 from lerobot_play.rollout.plan import RolloutPlan, shards_of_rank
 from lerobot_play.rollout.worker import (
     ShardJob,
@@ -79,7 +80,7 @@ class RunSpec:
     resume: bool = False
     env_threads: int = 1
     merge: str = "auto"
-    make_env: object = make_playroom_env
+    make_env: Callable[[int], BatchEnv] = make_playroom_env
 
     def __post_init__(self) -> None:
         if self.merge not in MERGE_CHOICES:
@@ -205,8 +206,11 @@ def _init_worker(counter) -> None:
 
 def _run_in_worker(job: ShardJob) -> dict:
     def report(n: int) -> None:
-        with _COUNTER.get_lock():
-            _COUNTER.value += n
+        counter = _COUNTER
+        if counter is None:
+            raise RuntimeError("_run_in_worker: the pool's initializer (_init_worker) did not run")
+        with counter.get_lock():
+            counter.value += n
 
     return run_shard(job, report=report)
 
@@ -223,10 +227,11 @@ def _run_processes(jobs: list[ShardJob], bar) -> list[dict]:
             finished, pending = wait(pending, timeout=POLL_S, return_when=FIRST_EXCEPTION)
             bar.update(counter.value - bar.n)
             for f in finished:
-                if f.exception() is not None:
+                err = f.exception()
+                if err is not None:
                     for other in pending:
                         other.cancel()
-                    raise f.exception()
+                    raise err
         bar.update(counter.value - bar.n)
         return [f.result() for f in futures]
 

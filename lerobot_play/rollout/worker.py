@@ -24,7 +24,7 @@ import numpy as np
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.writer import EPISODE_SEED_KEY as EPISODE_SEED_COLUMN
 from lerobot_play.rollout.actors import ActorSpec
-from lerobot_play.rollout.env_batch import EnvBatch, EnvFactory, make_playroom_env
+from lerobot_play.rollout.env_batch import BatchEnv, EnvBatch, EnvFactory, make_playroom_env
 from lerobot_play.rollout.plan import RolloutPlan
 
 logger = logging.getLogger(__name__)
@@ -80,7 +80,7 @@ class ShardJob:
     start_states: StartStatesSpec = field(default_factory=StartStatesSpec)
     resume: bool = False
     env_threads: int = 1
-    make_env: Callable[[int], object] = make_playroom_env
+    make_env: Callable[[int], BatchEnv] = make_playroom_env
 
     @property
     def progress_path(self) -> Path:
@@ -127,7 +127,7 @@ def _write_progress(job: ShardJob, progress: dict) -> None:
     os.replace(tmp, path)
 
 
-def run_shard(job: ShardJob, report: Callable[[int], None] | None = None) -> dict:
+def run_shard(job: ShardJob, report: Callable[[int], object] | None = None) -> dict:
     """Run every missing episode of ``job.shard`` and write it; returns the shard's progress dict.
 
     Args:

@@ -4,11 +4,20 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Protocol
 
 from lerobot_play.scripts.flags import parse_flags
 
 
-def parse_dataset_command(command: str, config_class: type, argv: list[str]) -> tuple[object, list[Path]]:
+class DatasetsConfig(Protocol):
+    """A command config with a ``datasets`` field (dataset roots given as a flag)."""
+
+    datasets: list[str]
+
+
+def parse_dataset_command[C: DatasetsConfig](
+    command: str, config_class: type[C], argv: list[str]
+) -> tuple[C, list[Path]]:
     """``(config, dataset roots)`` from positional roots, ``--datasets=[...]`` and ``--key=value`` flags.
 
     Exits with a message naming ``lerobot-play <command>`` on bad flags, no roots, or a root that is not a

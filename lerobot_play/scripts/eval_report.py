@@ -79,6 +79,8 @@ def main(argv: list[str]) -> None:
     except draccus.utils.ParsingError as err:  # draccus wraps our ValueError: show its message, not a trace
         sys.exit(f"lerobot-play eval-report: {err.__cause__ or err}")
     if cfg.sweep_values is not None:
+        if cfg.sweep_eval_infos is None or cfg.output_dir is None:  # EvalReportConfig.__post_init__ checks
+            raise ValueError("--sweep_values needs --sweep_eval_infos and --output_dir")
         md_path, png_path = write_sweep_report(
             cfg.sweep_values,
             cfg.sweep_eval_infos,
@@ -90,6 +92,8 @@ def main(argv: list[str]) -> None:
         print(md_path.read_text())
         print(f"wrote {md_path} and {png_path}")
         return
+    if cfg.eval_info is None:  # EvalReportConfig.__post_init__ checks
+        raise ValueError("--eval_info is required: the eval_info.json written by lerobot-eval")
     md_path, png_path = write_report(cfg.eval_info, cfg.output_dir, cfg.interval, cfg.confidence)
     print(md_path.read_text())
     print(f"wrote {md_path} and {png_path}")

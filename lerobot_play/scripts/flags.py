@@ -12,7 +12,7 @@ from draccus.utils import DecodingError, ParsingError
 ARGPARSE_ERROR = ": error: "
 
 
-def parse_flags(command: str, config_class: type, argv: list[str]):
+def parse_flags[C](command: str, config_class: type[C], argv: list[str]) -> C:
     """``config_class`` parsed from ``argv``; ``--help`` prints the flags and exits 0.
 
     Exits with the single line ``lerobot-play <command>: <message>`` (exit code 1, or argparse's 2 for an

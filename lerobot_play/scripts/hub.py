@@ -21,7 +21,7 @@ from huggingface_hub.errors import HfHubHTTPError
 try:  # huggingface_hub 2 talks HTTP through httpx2, 1.x through httpx
     import httpx2 as httpx
 except ModuleNotFoundError:  # pragma: no cover - huggingface_hub 1.x
-    import httpx
+    import httpx  # type: ignore[no-redef]  # the same API under its 1.x name
 
 from lerobot_play.hub.configs import HubPullConfig, HubPushConfig
 from lerobot_play.hub.endpoint import HubInputError
@@ -81,12 +81,14 @@ def main(argv: list[str]) -> None:
         else:
             from lerobot_play.hub.pull import pull
 
-            cfg = draccus.parse(config_class=HubPullConfig, args=rest)
-            result = pull(cfg.repo_id, cfg.repo_type, cfg.revision, cfg.local_dir, cfg.endpoint)
+            pull_cfg = draccus.parse(config_class=HubPullConfig, args=rest)
+            pulled = pull(
+                pull_cfg.repo_id, pull_cfg.repo_type, pull_cfg.revision, pull_cfg.local_dir, pull_cfg.endpoint
+            )
             print(
-                f"pulled {result.repo_type} {result.repo_id}@{result.revision} (commit {result.commit_oid}) "
-                f"from {result.endpoint}: {result.num_files} files, {result.num_bytes} bytes -> {result.local_dir}"
-                f"\n{result.description}"
+                f"pulled {pulled.repo_type} {pulled.repo_id}@{pulled.revision} (commit {pulled.commit_oid}) "
+                f"from {pulled.endpoint}: {pulled.num_files} files, {pulled.num_bytes} bytes -> {pulled.local_dir}"
+                f"\n{pulled.description}"
             )
     except HubInputError as err:
         sys.exit(f"lerobot-play hub {action}: {err}")

@@ -87,15 +87,18 @@ def main(argv: list[str] | None = None) -> None:
     from lerobot_play.envs.playroom.config import parse_tasks
 
     tasks = parse_tasks(cfg.tasks)
+    seed = cfg.seed
+    if seed is None:  # MakeSuiteConfig.__post_init__ sets the protocol's default
+        raise ValueError("seed: not set")
     with tqdm(total=cfg.n_per_task * len(tasks), desc=f"make-suite ({cfg.protocol})", unit="instance") as bar:
         if cfg.protocol == "neutral":
             instances, skipped = suite.generate_suite(
-                cfg.n_per_task, seed=cfg.seed, tasks=tasks, max_attempts=cfg.max_attempts, progress=bar.update
+                cfg.n_per_task, seed=seed, tasks=tasks, max_attempts=cfg.max_attempts, progress=bar.update
             )
             generator = suite.GENERATOR_VERSION
         else:
             instances, skipped = play_suite.generate_play_suite(
-                cfg.n_per_task, seed=cfg.seed, tasks=tasks, max_minutes=cfg.max_minutes, progress=bar.update
+                cfg.n_per_task, seed=seed, tasks=tasks, max_minutes=cfg.max_minutes, progress=bar.update
             )
             generator = play_suite.GENERATOR_VERSION
     baselines = None
@@ -112,7 +115,7 @@ def main(argv: list[str] | None = None) -> None:
         skipped,
         cfg.output,
         cfg.version,
-        cfg.seed,
+        seed,
         protocol=cfg.protocol,
         generator_version=generator,
         baselines=baselines,

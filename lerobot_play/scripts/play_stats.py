@@ -155,7 +155,9 @@ def load_play(roots: list[Path]) -> list[SourcePlay]:
 
 def _unique(labels: list[str]) -> list[str]:
     """The labels, each one that still repeats (e.g. two runs' ``shard-00000``) numbered ``#1``, ``#2``, ..."""
-    counts, seen, out = Counter(labels), Counter(), []
+    counts = Counter(labels)
+    seen: Counter[str] = Counter()
+    out: list[str] = []
     for label in labels:
         if counts[label] > 1:
             seen[label] += 1

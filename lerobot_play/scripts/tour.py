@@ -14,6 +14,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import draccus
 import numpy as np
@@ -89,7 +90,7 @@ def write_video(frames: list[np.ndarray], path: Path, fps: int) -> Path:
         import av
 
         with av.open(str(path), mode="w") as container:
-            codec = "libx264" if "libx264" in av.codecs_available else "mpeg4"
+            codec: Literal["libx264", "mpeg4"] = "libx264" if "libx264" in av.codecs_available else "mpeg4"
             stream = container.add_stream(codec, rate=fps)
             stream.height, stream.width = frames[0].shape[:2]
             stream.pix_fmt = "yuv420p"

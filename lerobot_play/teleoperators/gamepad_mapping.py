@@ -99,10 +99,11 @@ class GamepadCommand(TeleopCommand):
                 f"gamepad reading: the layout needs {lay.num_axes} axes and {lay.num_buttons} buttons, "
                 f"got {len(axes)} axes and {len(buttons)} buttons"
             )
-        self._sticks = tuple(
+        lx, ly, rx, ry = (
             apply_deadzone(float(axes[i]), self.deadzone)
             for i in (lay.left_x, lay.left_y, lay.right_x, lay.right_y)
         )
+        self._sticks = (lx, ly, rx, ry)
         held = frozenset(i for i, pressed in enumerate(buttons) if pressed)
         pressed_now = held - self._held
         self._held = held

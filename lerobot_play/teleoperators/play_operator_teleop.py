@@ -7,12 +7,15 @@ and re-syncs whenever that robot resets its scene.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from lerobot.teleoperators.teleoperator import Teleoperator
 
 from lerobot_play.datasets import features as F
 from lerobot_play.teleoperators.config_play_operator import PlayOperatorTeleopConfig
+
+if TYPE_CHECKING:
+    from lerobot_play.operators.play_operator import PlayOperator
 
 
 class PlayOperatorTeleop(Teleoperator):
@@ -24,7 +27,7 @@ class PlayOperatorTeleop(Teleoperator):
     def __init__(self, config: PlayOperatorTeleopConfig):
         super().__init__(config)
         self.config = config
-        self._operator = None
+        self._operator: PlayOperator | None = None
         self._seen_reset = -1
 
     @property

@@ -15,13 +15,16 @@ from __future__ import annotations
 
 import threading
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.writer import PlayDatasetWriter
 from lerobot_play.teleoperators.keyboard_mapping import KeyboardCommand
-from lerobot_play.teleoperators.teleop_command import TeleopCommand
+
+if TYPE_CHECKING:
+    from lerobot_play.teleoperators.gamepad_mapping import GamepadCommand
 
 MIN_EPISODE_S = 1.0
 """Shortest episode kept when the window is closed (s)."""
@@ -101,7 +104,7 @@ def record_viewer_play(
 
 
 def _step_command(
-    keys: KeyboardCommand, pad: TeleopCommand | None, now: float, fingers
+    keys: KeyboardCommand, pad: GamepadCommand | None, now: float, fingers
 ) -> tuple[np.ndarray, str | None]:
     """This step's action and episode event: the pad drives the arm when there is one, else the keys.
 

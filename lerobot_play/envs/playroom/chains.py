@@ -152,7 +152,9 @@ def generate_chain(
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
     start_state, start_obs = env.physics.get_state(), env.physics.observation_vector()
-    tasks, goals, steps = [], [], []
+    tasks: list[str] = []
+    goals: list[np.ndarray] = []
+    steps: list[int] = []
     while len(tasks) < length:
         saved = env.physics.get_state()
         order = rng.permutation(len(TASK_NAMES))
@@ -167,7 +169,9 @@ def generate_chain(
             )
             if result is not None:
                 goal, n, obs = result
-                tasks.append(task), goals.append(goal), steps.append(n)
+                tasks.append(task)
+                goals.append(goal)
+                steps.append(n)
                 break
             env.physics.set_state(saved)
         else:
@@ -189,7 +193,9 @@ def generate_chains(n_chains: int, seed: int = CHAIN_SEED, max_attempts: int | N
     if n_chains < 1:
         raise ValueError(f"n_chains: expected >= 1, got {n_chains}")
     env = PlayroomEnv(task=None, max_episode_steps=10**6, terminate_on_success=False)
-    chains, skipped, usage = [], [], {}
+    chains: list[ChainInstance] = []
+    skipped: list[int] = []
+    usage: dict[str, int] = {}
     for k in range(max_attempts or 2 * n_chains + 10):
         chain = generate_chain(env, seed + k, usage=usage)
         if chain is None:
@@ -361,9 +367,9 @@ class PlayroomChainEnv(PlayroomEnv):
             reward = 1.0
             if self.subtasks_done < len(self.chain):
                 nxt = self.chain.tasks[self.subtasks_done]
-                self._begin_subtask(nxt, self.chain.goals[self.subtasks_done])
+                goal = self._begin_subtask(nxt, self.chain.goals[self.subtasks_done])
                 self.task_description = get_task(nxt).description
-                obs[F.ENV_KEY_GOAL] = self.goal.astype(np.float32)
+                obs[F.ENV_KEY_GOAL] = goal.astype(np.float32)
             else:
                 self._episode_task = None  # chain done: no predicate is checked any more
         info = self._chain_info(info)

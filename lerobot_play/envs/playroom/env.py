@@ -138,8 +138,8 @@ class PlayroomEnv(gym.Env):
         self.reset_mode = reset_mode
         self.include_goal = bool(instances) if include_goal is None else include_goal
         self.cameras = tuple(cameras)
-        self.image_size = tuple(image_size)
-        self.render_size = tuple(render_size)
+        self.image_size = (image_size[0], image_size[1])  # checked above: two ints
+        self.render_size = (render_size[0], render_size[1])
         self.terminate_on_success = terminate_on_success
         self.raise_on_unstable = raise_on_unstable
 
@@ -281,11 +281,13 @@ class PlayroomEnv(gym.Env):
         fixtures = self.physics.observation_vector()[F.STATE_DIM + 6 :]
         return np.concatenate([pos, quat, fixtures, self.physics.lights_array()])
 
-    def _begin_subtask(self, task: str, goal: np.ndarray) -> None:
-        """Switch the episode to ``task`` with ``goal``, re-snapshotting its start now (chain mode)."""
+    def _begin_subtask(self, task: str, goal: np.ndarray) -> np.ndarray:
+        """Switch the episode to ``task`` with ``goal``, re-snapshotting its start now (chain mode); returns
+        the new ``self.goal``."""
         self._episode_task = get_task(task)
         self.goal = np.asarray(goal, dtype=np.float64).copy()
         self._start = self.physics.snapshot()
+        return self.goal
 
     def step(self, action):
         if type(action) is np.ndarray and action.shape == _ACTION_SHAPE and action.dtype.char in "fd":
@@ -302,6 +304,8 @@ class PlayroomEnv(gym.Env):
         task = self._episode_task
         success = False
         if task is not None and not reason:
+            if self._start is None:  # reset() snapshots it
+                raise RuntimeError("PlayroomEnv.step: call reset() first")
             success = task.predicate(self._start, SceneState._from_trusted(self._vec))
         if reason:
             if self.raise_on_unstable:
@@ -315,10 +319,16 @@ class PlayroomEnv(gym.Env):
         agent, env = self.physics.observation_lists()
         if self._episode_task is not None:
             self._vec[:] = agent + env  # float64, read by the task predicate in step()
-        obs = {F.ENV_KEY_STATE: np.array(agent, _FLOAT32)}  # the same rounding as astype
+        obs: dict[str, np.ndarray | dict[str, np.ndarray]] = {
+            F.ENV_KEY_STATE: np.array(agent, _FLOAT32)  # the same rounding as astype
+        }
         if self.obs_type != "pixels_agent_pos":
             obs[F.ENV_KEY_ENV_STATE] = np.array(env, _FLOAT32)
         if self.include_goal:
+            if self.goal is None:
+                raise RuntimeError(
+                    "PlayroomEnv: include_goal=True but no goal yet; reset(...) with a TaskInstance"
+                )
             obs[F.ENV_KEY_GOAL] = self.goal.astype(np.float32)
         if self.obs_type.startswith("pixels"):
             obs[F.ENV_KEY_PIXELS] = {cam: self._render(cam, self.image_size) for cam in self.cameras}

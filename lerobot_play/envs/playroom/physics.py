@@ -15,6 +15,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+from numpy.typing import ArrayLike
 
 from lerobot_play.datasets.features import FULL_STATE_DIM, STATE_DIM
 from lerobot_play.envs.playroom import layout
@@ -302,7 +303,7 @@ class PlayroomPhysics:
         a = self.block_qadr
         return self._qpos[a : a + 3].copy(), self._qpos[a + 3 : a + 7].copy()
 
-    def set_block_pose(self, pos: np.ndarray, quat: np.ndarray) -> None:
+    def set_block_pose(self, pos: ArrayLike, quat: ArrayLike) -> None:
         """Place the block at rest at ``pos`` with orientation ``quat`` (w, x, y, z; normalised here)."""
         quat = np.asarray(quat, dtype=np.float64)
         a, v = self.block_qadr, self.block_dofadr

@@ -161,7 +161,7 @@ def generate_play_suite(
     tasks: list[str] | tuple[str, ...] = TASK_NAMES,
     max_minutes: float = 1_200.0,
     episode_length: int = 240,
-    progress: Callable[[int], None] | None = None,
+    progress: Callable[[int], object] | None = None,
     chunk_minutes: float = CHUNK_MINUTES,
 ) -> tuple[dict[str, list[TaskInstance]], dict[str, list[int]]]:
     """``n_per_task`` play-start instances per task: (instances by task, skipped solver seeds by task).

@@ -103,7 +103,7 @@ def generate_suite(
     tasks: list[str] | tuple[str, ...] = TASK_NAMES,
     max_attempts: int | None = None,
     episode_length: int = EPISODE_LENGTH,
-    progress: Callable[[int], None] | None = None,
+    progress: Callable[[int], object] | None = None,
 ) -> tuple[dict[str, list[TaskInstance]], dict[str, list[int]]]:
     """Generate ``n_per_task`` instances for each task: (instances by task, skipped seeds by task).
 
@@ -186,7 +186,7 @@ def save_suite(
         }
         if protocol == "play":
             manifest_tasks[task]["play_seeds"] = sorted({int(i.meta["play_seed"]) for i in insts})
-    np.savez_compressed(npz_path, **arrays)
+    np.savez_compressed(npz_path, **arrays)  # type: ignore[arg-type]  # numpy's stub: a key could be allow_pickle
     manifest = {
         "suite_version": version,
         "protocol": protocol,

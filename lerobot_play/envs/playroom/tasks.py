@@ -90,7 +90,8 @@ def _lifted(start: SceneState, now: SceneState) -> bool:
 
 
 def _in_drawer(s: SceneState) -> bool:
-    return block_in_drawer(*s.block_pos.tolist(), s.drawer)
+    x, y, z = s.block_pos.tolist()
+    return block_in_drawer(x, y, z, s.drawer)
 
 
 def block_in_drawer(x: float, y: float, z: float, drawer: float) -> bool:

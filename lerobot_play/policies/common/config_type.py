@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
 
-def check_config_type(policy_class: type, config: object) -> None:
+if TYPE_CHECKING:
+    from lerobot.policies.pretrained import PreTrainedPolicy
+
+
+def check_config_type(policy_class: type[PreTrainedPolicy], config: object) -> None:
     """Raise unless ``config`` is a ``policy_class.config_class``; called first by each policy's ``__init__``.
 
     ``from_pretrained`` builds the policy from the checkpoint's own config, so ``LMPPolicy.from_pretrained``

@@ -22,6 +22,8 @@ if TYPE_CHECKING:
         DiscretizedLogisticHead,
         DiscretizedLogisticMixture,
     )
+    from lerobot_play.policies.common.feedforward import FeedForwardCore
+    from lerobot_play.policies.common.gaussian_head import FixedScaleGaussian, GaussianHead
     from lerobot_play.policies.common.input_skip import InputSkip
     from lerobot_play.policies.common.recurrent import RecurrentCore, RecurrentState
     from lerobot_play.policies.common.state_delta import StateDelta
@@ -35,14 +37,14 @@ def head_input_size(hidden_size: int, delta: StateDelta | None, skip: InputSkip 
 
 
 def decode_window(
-    core: RecurrentCore,
-    head: DiscretizedLogisticHead,
+    core: RecurrentCore | FeedForwardCore,
+    head: DiscretizedLogisticHead | GaussianHead,
     delta: StateDelta | None,
     inputs: Tensor,
     states: Tensor,
     previous: Tensor | None,
     skip: InputSkip | None = None,
-) -> DiscretizedLogisticMixture:
+) -> DiscretizedLogisticMixture | FixedScaleGaussian:
     """Teacher-forced pass over a window: ``inputs`` (B, T, F) into the core, its features into the head.
 
     With ``delta``, the scaled changes of ``states`` (B, T, S) after ``previous`` (B, S; None: zero change at
@@ -58,14 +60,14 @@ def decode_window(
 
 
 def decode_step(
-    core: RecurrentCore,
-    head: DiscretizedLogisticHead,
+    core: RecurrentCore | FeedForwardCore,
+    head: DiscretizedLogisticHead | GaussianHead,
     delta: StateDelta | None,
     inputs: Tensor,
     change: Tensor | None,
     rnn_state: RecurrentState,
     skip: InputSkip | None = None,
-) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
+) -> tuple[DiscretizedLogisticMixture | FixedScaleGaussian, RecurrentState]:
     """One acting step of :func:`decode_window`: ``inputs`` (B, F), the state ``change`` (B, S) or None."""
     if (change is None) != (delta is None):
         raise ValueError(

@@ -156,6 +156,8 @@ class GoalWindowSource:
         cfg = self.config
         index, kept = batch[INDEX_KEY], None
         if self._starts is not None:  # windows start only inside successful attempts
+            if self.goal_rows is None:  # __init__ sets _starts from goal_rows
+                raise RuntimeError("attempt starts without relabelled goal rows")
             index, kept = redraw_starts(
                 index, self.goal_rows, self._starts, self.table.first_index, generator
             )

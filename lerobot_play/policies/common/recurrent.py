@@ -48,9 +48,8 @@ class RecurrentCore(nn.Module):
         Returns:
             (B, T, hidden_size) top-layer outputs and the final state.
         """
-        if state is not None and self.rnn_type == "gru":
-            state = state[0]
-        out, final = self.rnn(x, state)  # (B, T, H)
+        h0 = state[0] if state is not None and self.rnn_type == "gru" else state  # a GRU takes h alone
+        out, final = self.rnn(x, h0)  # (B, T, H)
         return out, (final if isinstance(final, tuple) else (final,))
 
     def initial_state(self, batch_size: int, device: torch.device, dtype: torch.dtype) -> RecurrentState:

@@ -103,15 +103,18 @@ class LMPPolicy(PreTrainedPolicy):
     def _replan_where_goal_changed(self, state: Tensor, goal: Tensor) -> None:
         """Envs whose goal differs from the last call's (a chain moved on to its next subgoal) get a fresh
         plan from the prior and a zero decoder state at once; the others keep theirs (and the clock)."""
-        changed = (goal != self._plan_goal).any(dim=-1)  # (B,)
+        plan, rnn_state, plan_goal = self._plan, self._rnn_state, self._plan_goal
+        if plan is None or rnn_state is None or plan_goal is None:
+            raise RuntimeError("LMPPolicy: no plan to keep yet (select_action plans on its first call)")
+        changed = (goal != plan_goal).any(dim=-1)  # (B,)
         if not bool(changed.any()):
             return
         prior = self.model.proposal(state[changed], goal[changed])  # over (b, Z)
         fresh = prior.rsample() if self.config.plan_selection == "sample" else prior.mean  # (b, Z)
-        self._plan = self._plan.clone()
+        self._plan = plan.clone()
         self._plan[changed] = fresh
         self._rnn_state = tuple(
-            s.clone().index_fill_(1, changed.nonzero().squeeze(1), 0.0) for s in self._rnn_state
+            s.clone().index_fill_(1, changed.nonzero().squeeze(1), 0.0) for s in rnn_state
         )
 
     @torch.no_grad()
@@ -143,6 +146,8 @@ class LMPPolicy(PreTrainedPolicy):
             self._replan_where_goal_changed(state, goal)
         self._plan_goal = goal.clone()  # (B, G)
         delta = self._previous.delta(self.model.decoder.delta, state)  # (B, 19) or None
+        if self._rnn_state is None:  # set with the plan above
+            raise RuntimeError("LMPPolicy: no decoder state after planning")
         dist, self._rnn_state = self.model.decoder.step(state, goal, self._plan, self._rnn_state, delta)
         self._steps_since_plan += 1
         return dist.select(self.config.action_selection, self.config.temperature)  # (B, A)

@@ -14,7 +14,7 @@ into a :class:`~lerobot_play.policies.common.windows.FrameTable` (RAM, normalize
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import torch
 from lerobot.policies.pretrained import PreTrainedPolicy
@@ -235,10 +235,12 @@ class PlayBCNetwork(nn.Module):
         ``previous`` (B, D) is the state before each window (for ``state_delta_input``; None: zero change
         at t = 0).
         """
-        return decode_window(self.core, self.head, self.delta, x, x, previous, self.skip)
+        dist = decode_window(self.core, self.head, self.delta, x, x, previous, self.skip)
+        return cast(DiscretizedLogisticMixture, dist)  # what a DiscretizedLogisticHead returns
 
     def step(
         self, x: Tensor, state: RecurrentState, delta: Tensor | None = None
     ) -> tuple[DiscretizedLogisticMixture, RecurrentState]:
         """(B, D) states of one step (and their state change (B, D)) -> mixture over (B, A), new state."""
-        return decode_step(self.core, self.head, self.delta, x, delta, state, self.skip)
+        dist, state = decode_step(self.core, self.head, self.delta, x, delta, state, self.skip)
+        return cast(DiscretizedLogisticMixture, dist), state  # what a DiscretizedLogisticHead returns

@@ -51,7 +51,11 @@ class SkillContext(Protocol):
     the play operator's context."""
 
     mover: Mover
-    scene: SceneState | None
+
+    @property
+    def scene(self) -> SceneState:
+        """The latest scene snapshot."""
+        ...
 
 
 def scene_from_obs(obs) -> SceneState:
@@ -77,6 +81,8 @@ class ScriptedSolver:
 
     task: ClassVar[str] = ""
     Params: ClassVar[type[SolverParams]] = SolverParams
+    # A subclass that sets ``Params`` also declares ``params: ThatParams`` for the type checker (the
+    # constructor checks that ``params`` is a ``Params``).
 
     def __init__(self, params: SolverParams | None = None, rng: np.random.Generator | None = None):
         self.params = params if params is not None else self.Params()
@@ -86,14 +92,28 @@ class ScriptedSolver:
             )
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.mover = Mover(self.rng, tremor=self.params.tremor)
-        self.scene: SceneState | None = None
-        self.start: SceneState | None = None
+        self._scene: SceneState | None = None
+        self._start: SceneState | None = None
         self.done = False
         self._gen: Iterator[Action] | None = None
 
+    @property
+    def scene(self) -> SceneState:
+        """The scene of the latest observation (refreshed by :meth:`reset` and every :meth:`act`)."""
+        if self._scene is None:
+            raise RuntimeError(f"{type(self).__name__}.scene: no observation yet; call reset(obs) first")
+        return self._scene
+
+    @property
+    def start(self) -> SceneState:
+        """The scene of the observation the attempt started from (set by :meth:`reset`)."""
+        if self._start is None:
+            raise RuntimeError(f"{type(self).__name__}.start: no observation yet; call reset(obs) first")
+        return self._start
+
     def reset(self, obs) -> None:
         """Start a new attempt from the observation ``obs`` (see :func:`scene_from_obs`)."""
-        self.scene = self.start = scene_from_obs(obs)
+        self._scene = self._start = scene_from_obs(obs)
         self.mover.sync(self.scene.agent_pos(), reset=True)
         self.done = False
         self._gen = self.script()
@@ -105,7 +125,7 @@ class ScriptedSolver:
         """
         if self._gen is None:
             raise RuntimeError(f"{type(self).__name__}.act: call reset(obs) first")
-        self.scene = scene_from_obs(obs)
+        self._scene = scene_from_obs(obs)
         self.mover.sync(self.scene.agent_pos())
         if not self.done:
             try:

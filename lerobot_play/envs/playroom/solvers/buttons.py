@@ -60,6 +60,7 @@ class PushButtonSolver(ScriptedSolver):
     """Hover over the cap, press down until the button is past its press depth, lift off."""
 
     Params = PushButtonParams
+    params: PushButtonParams
     index: int = 0
 
     def script(self) -> Iterator[Action]:

@@ -68,11 +68,11 @@ def travel(
     high = max(clear_z, float(point[2]))
     if m.ee[2] < high - 0.03 and float(np.linalg.norm(point[:2] - m.ee[:2])) > 0.03:
         yield from m.move_to(
-            xyz(*m.ee[:2], high), speed, tol=0.025, fingers=fingers, yaw=yaw, yaw_tol=yaw_tol
+            xyz(m.ee[0], m.ee[1], high), speed, tol=0.025, fingers=fingers, yaw=yaw, yaw_tol=yaw_tol
         )
     if float(np.linalg.norm(point[:2] - m.ee[:2])) > 0.01:
         yield from m.move_to(
-            xyz(*point[:2], high), speed, tol=0.015, fingers=fingers, yaw=yaw, yaw_tol=yaw_tol
+            xyz(point[0], point[1], high), speed, tol=0.015, fingers=fingers, yaw=yaw, yaw_tol=yaw_tol
         )
     reached = yield from m.move_to(
         point, descent_speed or 0.6 * speed, tol=tol, fingers=fingers, yaw=yaw, yaw_tol=yaw_tol, max_steps=90
@@ -116,4 +116,4 @@ def holding(scene: SceneState) -> bool:
 def retreat_up(solver: SkillContext, z: float, speed: float, fingers: float | None = None) -> Motion:
     """Move straight up to height ``z`` (m)."""
     m = solver.mover
-    return (yield from m.move_to(xyz(*m.ee[:2], z), speed, tol=0.02, fingers=fingers))
+    return (yield from m.move_to(xyz(m.ee[0], m.ee[1], z), speed, tol=0.02, fingers=fingers))

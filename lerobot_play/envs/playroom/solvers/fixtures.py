@@ -72,6 +72,7 @@ class _DrawerSolver(ScriptedSolver):
     """Approach the handle, stroke along y until the drawer is at the goal, back off; retried if short."""
 
     Params = FixtureParams
+    params: FixtureParams
     default_goal: float = 0.0
     retreat_dy: float = 0.0  # y move of the back-off after the stroke (m)
 
@@ -146,6 +147,7 @@ class CloseDrawerSolver(_DrawerSolver):
 
 class _DoorSolver(ScriptedSolver):
     Params = FixtureParams
+    params: FixtureParams
     default_goal: float = 0.0
 
     def script(self) -> Iterator[Action]:

@@ -116,7 +116,7 @@ def grasp_block(
     m = solver.mover
     if holding(solver.scene) and np.all(m.finger_target < solver.scene.fingers):  # already in the hand
         target = lift_z if lift_z is not None else max(p.lift_z, float(m.ee[2]))
-        yield from m.move_to(xyz(*m.ee[:2], target), 0.7 * p.speed, tol=0.015)
+        yield from m.move_to(xyz(m.ee[0], m.ee[1], target), 0.7 * p.speed, tol=0.015)
         return holding(solver.scene)
     for attempt in range(MAX_GRASP_TRIES):
         point, yaw, opening = grasp_point(solver, p, yaw if attempt == 0 else None)
@@ -128,7 +128,7 @@ def grasp_block(
         yield from m.fingers(CLOSED, rate=p.close_rate, settle_steps=4)
         if holding(solver.scene):
             target = lift_z if lift_z is not None else max(p.lift_z, point[2] + 0.1)
-            yield from m.move_to(xyz(*m.ee[:2], target), 0.7 * p.speed, tol=0.015)
+            yield from m.move_to(xyz(m.ee[0], m.ee[1], target), 0.7 * p.speed, tol=0.015)
             if holding(solver.scene):
                 return True
         yield from m.fingers(opening, settle_steps=2)
@@ -138,6 +138,7 @@ def grasp_block(
 
 class _GraspSolver(ScriptedSolver):
     Params = GraspParams
+    params: GraspParams
 
     def script(self) -> Iterator[Action]:
         yield from grasp_block(self, self.params)

@@ -56,7 +56,7 @@ starts (or gets knocked) slightly tilted, and a tilted hand wedges on the block 
 TREMOR_TAU_S = 0.25
 """Correlation time of the optional tremor (s)."""
 
-_clip = np._core.umath.clip
+_clip = np._core.umath.clip  # type: ignore[attr-defined]  # numpy's stubs leave out the private np._core
 """The ufunc ``np.clip`` ends in, without its Python wrappers (~10 us a call): the same results."""
 _EYE3 = np.eye(3)
 _EYE3.flags.writeable = False

@@ -92,7 +92,7 @@ def push_block(
     x_max = HANDLE_FRONT_X - hand_half_extent_x(yaw, fingers)
     start = _reachable(start, x_max, min_radius)
     yield from travel(
-        solver, xyz(*start, z), speed, clear_z=max(z + 0.06, PUSH_CLEAR_Z), yaw=yaw, fingers=fingers, tol=0.008,
+        solver, xyz(start[0], start[1], z), speed, clear_z=max(z + 0.06, PUSH_CLEAR_Z), yaw=yaw, fingers=fingers, tol=0.008,
         yaw_tol=PUSH_YAW_TOL,
     )  # fmt: skip
     v, moved = 0.0, 0.0
@@ -178,6 +178,7 @@ class KnockSolver(ScriptedSolver):
 
     task = "knock"
     Params = KnockParams
+    params: KnockParams
 
     def script(self) -> Iterator[Action]:
         p = self.params
@@ -216,6 +217,7 @@ class SweepSideParams(PushParams):
 
 class _SweepSideSolver(ScriptedSolver):
     Params = SweepSideParams
+    params: SweepSideParams
     sign: float = 1.0
 
     def script(self) -> Iterator[Action]:
@@ -250,6 +252,7 @@ class SweepSolver(ScriptedSolver):
 
     task = "sweep"
     Params = PushParams
+    params: PushParams
 
     def script(self) -> Iterator[Action]:
         p = self.params

@@ -61,6 +61,7 @@ def yaw_change(start: SceneState, now: SceneState) -> float:
 
 class _RotateSolver(ScriptedSolver):
     Params = RotateParams
+    params: RotateParams
     sign: float = 1.0
 
     def script(self) -> Iterator[Action]:
@@ -80,7 +81,7 @@ class _RotateSolver(ScriptedSolver):
         while self.sign * yaw_change(start, self.scene) < p.turn - 0.15 and extra < EXTRA_TURN:
             extra += 0.1
             yield from m.turn_to(wrap_angle(m.yaw + self.sign * 0.1), rate=p.turn_rate, max_steps=10)
-        yield from m.move_to(xyz(*m.ee[:2], grasp_z + PLACE_ABOVE), 0.1, tol=0.004, max_steps=30)
+        yield from m.move_to(xyz(m.ee[0], m.ee[1], grasp_z + PLACE_ABOVE), 0.1, tol=0.004, max_steps=30)
         yield from m.fingers(OPEN, settle_steps=3)
         yield from retreat_up(self, layout.BLOCK_FLAT_Z + 0.12, p.speed)
 

@@ -72,11 +72,16 @@ class PullOutOfShelfParams(ShelfParams):
 
 
 def _grasp_carry_release(
-    solver: ScriptedSolver, floor_point: np.ndarray, *, tol: float, settle_steps: int, retreat_z: float
+    solver: ScriptedSolver,
+    p: ShelfParams,
+    floor_point: np.ndarray,
+    *,
+    tol: float,
+    settle_steps: int,
+    retreat_z: float,
 ) -> Iterator[Action]:
-    """Grasp the block, carry it over the shelf walls to ``floor_point`` (x, y and the height of the surface
-    it goes on, m), let go there and move up to ``retreat_z`` (m)."""
-    p: ShelfParams = solver.params
+    """Grasp the block with the solver's parameters ``p``, carry it over the shelf walls to ``floor_point``
+    (x, y and the height of the surface it goes on, m), let go there and move up to ``retreat_z`` (m)."""
     if not (yield from grasp_block(solver, p, lift_z=max(p.lift_z, SHELF_TRAVEL_Z))):
         return
     z = floor_point[2] + layout.BLOCK_HALF_SIZE[2] + FLAT_GRASP_ABOVE_CENTRE + RELEASE_ABOVE_FLOOR
@@ -91,6 +96,7 @@ class PutIntoShelfSolver(ScriptedSolver):
 
     task = "put_into_shelf"
     Params = PutIntoShelfParams
+    params: PutIntoShelfParams
 
     def script(self) -> Iterator[Action]:
         p: ShelfParams = self.params
@@ -98,7 +104,7 @@ class PutIntoShelfSolver(ScriptedSolver):
         y = p.place_y if p.place_y is not None else SHELF_CENTRE[1]
         floor = layout.CABINET_TOP_Z
         yield from _grasp_carry_release(
-            self, xyz(x, y, floor), tol=0.008, settle_steps=4, retreat_z=SHELF_TRAVEL_Z
+            self, p, xyz(x, y, floor), tol=0.008, settle_steps=4, retreat_z=SHELF_TRAVEL_Z
         )
 
 
@@ -107,11 +113,12 @@ class PullOutOfShelfSolver(ScriptedSolver):
 
     task = "pull_out_of_shelf"
     Params = PullOutOfShelfParams
+    params: PullOutOfShelfParams
 
     def script(self) -> Iterator[Action]:
         p: ShelfParams = self.params
         x = p.place_x if p.place_x is not None else float(np.mean(layout.BLOCK_PLAY_X))
         y = p.place_y if p.place_y is not None else 0.10
         yield from _grasp_carry_release(
-            self, xyz(x, y, layout.DESK_HEIGHT), tol=0.01, settle_steps=3, retreat_z=0.15
+            self, p, xyz(x, y, layout.DESK_HEIGHT), tol=0.01, settle_steps=3, retreat_z=0.15
         )
