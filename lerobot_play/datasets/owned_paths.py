@@ -41,8 +41,16 @@ def is_owned(directory: Path) -> bool:
     return directory.is_dir() and not directory.is_symlink() and marker.is_file() and not marker.is_symlink()
 
 
+def _is_empty_dir(directory: Path) -> bool:
+    """Whether ``directory`` is a real directory (not a symlink) with nothing in it."""
+    return directory.is_dir() and not directory.is_symlink() and next(directory.iterdir(), None) is None
+
+
 def clear_leftover(directory: Path) -> None:
-    """Delete ``directory`` if it is the writer's own leftover; refuse (and name the fix) if it is not.
+    """Delete ``directory`` if it is the writer's own leftover or empty; refuse (and name the fix) if not.
+
+    An empty directory is what a crash between creating a work directory and writing its marker leaves
+    (``rmdir`` removes nothing else, so no user file can be lost).
 
     Only call this while holding the output's lock: then no live writer uses ``directory``.
 
@@ -50,6 +58,9 @@ def clear_leftover(directory: Path) -> None:
         FileExistsError: ``directory`` exists without the ownership marker.
     """
     if not os.path.lexists(directory):
+        return
+    if _is_empty_dir(directory):  # a crash between its mkdir and its marker; removing it loses nothing
+        directory.rmdir()
         return
     if not is_owned(directory):
         raise FileExistsError(

@@ -92,6 +92,18 @@ def test_an_unmarked_live_dir_is_reported_with_the_command(tmp_path):
     assert (live / "thesis.tex").exists()
 
 
+def test_an_empty_unmarked_work_dir_is_removed_and_a_full_one_kept(tmp_path):
+    """A crash between a work directory's mkdir and its marker leaves it empty: the next open removes it."""
+    _write(tmp_path / "ds")
+    (tmp_path / ".ds.next").mkdir()
+    _write(tmp_path / "ds", resume=True)
+    assert not (tmp_path / ".ds.next").exists()
+    live = _users_dir(tmp_path / ".ds.live")
+    with pytest.raises(FileExistsError, match="Nothing was changed"):
+        PlayDatasetWriter(tmp_path / "ds", producer="unit", resume=True)
+    assert (live / "thesis.tex").read_text() == "years of work"
+
+
 _CRASHING_CAMERA_RUN = textwrap.dedent(
     """
     import os, sys
