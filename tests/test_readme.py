@@ -20,8 +20,8 @@ def test_readme_task_table_matches_tasks_py():
     assert task_table() in README.read_text()
 
 
-def test_readme_spaces_table_matches_features_py():
-    assert F.markdown_table() in README.read_text()
+def test_playroom_doc_spaces_table_matches_features_py():
+    assert F.markdown_table() in (README.parent / "docs" / "playroom.md").read_text()
 
 
 def test_readme_starts_with_the_two_commands():
