@@ -13,8 +13,11 @@ a virtual SDL joystick (``tests/record/test_viewer_display.py``).
 
 from __future__ import annotations
 
+import contextlib
+import signal
 import threading
 import time
+from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -28,6 +31,25 @@ if TYPE_CHECKING:
 
 MIN_EPISODE_S = 1.0
 """Shortest episode kept when the window is closed (s)."""
+
+
+@contextlib.contextmanager
+def _ctrl_c_as_flag() -> Iterator[threading.Event]:
+    """Ctrl-C (SIGINT) sets the yielded event instead of raising inside the viewer loop.
+
+    A ``KeyboardInterrupt`` raised in the middle of ``viewer.sync()`` or a physics step can leave the
+    viewer's render thread waiting on the loop forever, so the loop polls the event and stops cleanly.
+    Outside the main thread (where no handler can be installed) Ctrl-C raises as usual.
+    """
+    stop = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield stop
+        return
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: stop.set())
+    try:
+        yield stop
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def record_viewer_play(
@@ -63,9 +85,12 @@ def record_viewer_play(
     period = 1.0 / F.FPS
     reset_seed = seed  # the seed of the scene reset the current episode started from (``episode_seed``)
     writer.start_episode(seed=reset_seed)
-    with mujoco.viewer.launch_passive(env.physics.model, env.physics.data, key_callback=on_key) as viewer:
+    with (
+        _ctrl_c_as_flag() as interrupted,
+        mujoco.viewer.launch_passive(env.physics.model, env.physics.data, key_callback=on_key) as viewer,
+    ):
         next_tick = time.monotonic()
-        while viewer.is_running():
+        while viewer.is_running() and not interrupted.is_set():
             now = time.monotonic()
             fingers = obs[F.ENV_KEY_STATE][6:8]
             with lock:
@@ -98,6 +123,9 @@ def record_viewer_play(
                 writer.start_episode(seed=reset_seed)
             next_tick += period
             time.sleep(max(0.0, next_tick - time.monotonic()))
+    if interrupted.is_set():  # Ctrl-C: the caller drops the episode in progress
+        env.close()
+        raise KeyboardInterrupt
     if writer.pending_frames >= MIN_EPISODE_S * F.FPS:
         writer.save_episode()
     env.close()
