@@ -12,7 +12,7 @@ import pytest
 from lerobot_play.cli import main
 
 CHECKPOINT = Path(__file__).resolve().parents[2] / "results" / "goal_recipe" / "lmp_cpu" / "pretrained_model"
-TASKS = "knock,push_green,push_blue"
+TASKS = "knock,push_green,put_into_shelf"
 TIMEOUT_S = 600
 
 
@@ -64,7 +64,7 @@ def test_two_shards_give_the_one_process_results(tmp_path):
     assert b["overall"]["eval_s"] > 0
     descriptions = [json.loads((tmp_path / d / "task_descriptions.json").read_text()) for d in ("one", "two")]
     assert descriptions[1] == descriptions[0] and list(descriptions[1]) == list(descriptions[0])
-    for i, tasks in enumerate([["knock", "push_blue"], ["push_green"]]):
+    for i, tasks in enumerate([["knock", "put_into_shelf"], ["push_green"]]):
         shard = json.loads((tmp_path / "two" / "shards" / str(i) / "eval_info.json").read_text())
         assert [t["task_group"] for t in shard["per_task"]] == tasks
     progress = [line for line in two.stdout.splitlines() if " tasks, " in line]
