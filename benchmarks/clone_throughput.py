@@ -31,7 +31,13 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 CPU_CONFIG = REPO / "configs" / "train_play_bc_cpu.json"
-NET_FIELDS = ("rnn_type", "rnn_num_layers", "rnn_hidden_size", "num_mixture_components", "num_action_bins")
+NET_FIELDS = (
+    "rnn_type",
+    "decoder_num_layers",
+    "decoder_hidden_size",
+    "num_mixture_components",
+    "num_action_bins",
+)
 
 
 def save_cpu_play_bc(path: Path) -> Path:

@@ -146,7 +146,7 @@ def main() -> None:
     )
     print(
         f"dataset: {dataset.num_frames} frames, {dataset.num_episodes} episodes; policy {cfg.policy.rnn_type} "
-        f"{cfg.policy.rnn_num_layers}x{cfg.policy.rnn_hidden_size}, mixed precision {cfg.accelerator.mixed_precision}, batch "
+        f"{cfg.policy.decoder_num_layers}x{cfg.policy.decoder_hidden_size}, mixed precision {cfg.accelerator.mixed_precision}, batch "
         f"{cfg.batch_size}, windows {cfg.policy.window_min_length}-{cfg.policy.window_max_length}, "
         f"num_workers {cfg.num_workers}, torch threads {torch.get_num_threads()}"
     )

@@ -110,8 +110,8 @@ class PlayBCStageConfig(TrainStageConfig):
     config_path: str = "configs/train_play_bc_cpu.json"
     overrides: list[str] = field(
         default_factory=lambda: [
-            "--policy.rnn_num_layers=1",
-            "--policy.rnn_hidden_size=64",
+            "--policy.decoder_num_layers=1",
+            "--policy.decoder_hidden_size=64",
             "--policy.input_skip_size=64",
             "--num_workers=0",
         ]

@@ -151,11 +151,14 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         default = 2048 if "paper" in cfg.play_bc.config_path else 256
         hidden = int(
             flags.get(
-                "policy.rnn_hidden_size", _policy_int(cfg.play_bc.overrides, "rnn_hidden_size", default)
+                "policy.decoder_hidden_size",
+                _policy_int(cfg.play_bc.overrides, "decoder_hidden_size", default),
             )
         )
         layers = int(
-            flags.get("policy.rnn_num_layers", _policy_int(cfg.play_bc.overrides, "rnn_num_layers", 2))
+            flags.get(
+                "policy.decoder_num_layers", _policy_int(cfg.play_bc.overrides, "decoder_num_layers", 2)
+            )
         )
         step = train_step_s("play_bc", hidden, cfg.play_bc.batch_size, cfg.device) * layers / 2
         p = cfg.play_bc

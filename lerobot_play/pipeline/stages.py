@@ -163,7 +163,7 @@ class _Builder:
         extra = []
         if capacity:
             layers, width = capacity.split("x")
-            extra = [f"--policy.rnn_num_layers={layers}", f"--policy.rnn_hidden_size={width}"]
+            extra = [f"--policy.decoder_num_layers={layers}", f"--policy.decoder_hidden_size={width}"]
         human = self.stages["record"].output
         cmd = _train_command(
             self.cfg.play_bc, human, output, self.cfg.human.seed, extra, HUMAN_REPO_ID, self.cfg.device

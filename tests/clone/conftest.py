@@ -28,8 +28,8 @@ def save_tiny_play_bc(path: Path, action_stats: dict[str, np.ndarray]) -> Path:
 
     torch.manual_seed(0)
     cfg = PlayBCConfig(
-        rnn_hidden_size=TINY_HIDDEN,
-        rnn_num_layers=1,
+        decoder_hidden_size=TINY_HIDDEN,
+        decoder_num_layers=1,
         num_mixture_components=2,
         device="cpu",
         push_to_hub=False,

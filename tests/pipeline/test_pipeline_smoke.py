@@ -34,7 +34,7 @@ def tiny_config(out) -> PipelineConfig:
         play_bc=PlayBCStageConfig(
             steps=4,
             batch_size=4,
-            overrides=["--policy.rnn_num_layers=1", "--policy.rnn_hidden_size=16", "--num_workers=0"],
+            overrides=["--policy.decoder_num_layers=1", "--policy.decoder_hidden_size=16", "--num_workers=0"],
         ),
         play=PlayGenerationConfig(
             hours=[0.004], episode_seconds=4.8, random=False, num_envs=3, num_workers=1
@@ -103,7 +103,7 @@ def test_datasets_and_checkpoints_load_with_stock_classes(finished):
     pbc = PlayBCPolicy.from_pretrained(
         out / "models" / "play_bc" / "checkpoints" / "last" / "pretrained_model"
     )
-    assert pbc.config.rnn_hidden_size == 16
+    assert pbc.config.decoder_hidden_size == 16
     for cond in ("human", "human_cloned_0.004h_4.8s"):
         lmp = LMPPolicy.from_pretrained(
             out / "models" / "lmp" / cond / "seed0" / "checkpoints" / "last" / "pretrained_model"

@@ -85,11 +85,11 @@ def test_repeated_policy_flags_count_as_lerobot_train_reads_them(tmp_path):
         return estimate_s("train_play_bc", replace(cfg, play_bc=play_bc), command)
 
     # draccus applies the last of repeated flags; so do the estimates (layers scale the step cost)
-    assert estimate("--policy.rnn_num_layers=4", "--policy.rnn_num_layers=1") == pytest.approx(
-        estimate("--policy.rnn_num_layers=1")
+    assert estimate("--policy.decoder_num_layers=4", "--policy.decoder_num_layers=1") == pytest.approx(
+        estimate("--policy.decoder_num_layers=1")
     )
-    assert estimate("--policy.rnn_num_layers=4", "--policy.rnn_num_layers=1") < estimate(
-        "--policy.rnn_num_layers=4"
+    assert estimate("--policy.decoder_num_layers=4", "--policy.decoder_num_layers=1") < estimate(
+        "--policy.decoder_num_layers=4"
     )
 
 

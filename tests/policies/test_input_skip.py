@@ -12,7 +12,7 @@ from lerobot_play.policies.lmp import LMPConfig
 from lerobot_play.policies.play_bc import PlayBCConfig
 
 BASE = {"num_mixture_components": 3, "device": "cpu", "push_to_hub": False, "input_skip_size": 24}
-PLAY_BC = {**BASE, "rnn_hidden_size": 16}
+PLAY_BC = {**BASE, "decoder_hidden_size": 16}
 GOAL = {**BASE, "decoder_hidden_size": 16, "decoder_num_layers": 1, "window_min_length": 8}
 
 
@@ -78,7 +78,7 @@ def test_skip_weights_round_trip_and_train(play_dataset, tmp_path, config_cls):
 @pytest.mark.parametrize("config_cls", [PlayBCConfig, GCBCConfig])
 def test_off_by_default_keeps_the_old_head_width(play_dataset, config_cls):
     small = {"num_mixture_components": 3, "device": "cpu"}
-    size = {"rnn_hidden_size": 16} if config_cls is PlayBCConfig else {"decoder_hidden_size": 16}
+    size = {"decoder_hidden_size": 16} if config_cls is PlayBCConfig else {"decoder_hidden_size": 16}
     policy = _policy(play_dataset, config_cls(**small, **size))
     assert not any(isinstance(m, InputSkip) for m in policy.modules())
     head = next(m for name, m in policy.named_modules() if name.endswith("head"))

@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -34,8 +35,8 @@ def trained(play_dataset_root, tmp_path_factory) -> Path:
             "--dataset.video_backend=pyav",
             "--policy.device=cpu",
             "--policy.push_to_hub=false",
-            "--policy.rnn_hidden_size=32",
-            "--policy.rnn_num_layers=1",
+            "--policy.decoder_hidden_size=32",
+            "--policy.decoder_num_layers=1",
             "--policy.num_mixture_components=2",
             "--steps=4",
             "--batch_size=4",
@@ -54,7 +55,7 @@ def test_lerobot_train_writes_a_loadable_checkpoint(trained):
     from lerobot_play.policies.play_bc.modeling_play_bc import PlayBCPolicy
 
     config = json.loads((trained / "config.json").read_text())
-    assert config["type"] == "play_bc" and config["rnn_hidden_size"] == 32
+    assert config["type"] == "play_bc" and config["decoder_hidden_size"] == 32
     for name in ("model.safetensors", "policy_preprocessor.json", "policy_postprocessor.json"):
         assert (trained / name).is_file()
     policy = PlayBCPolicy.from_pretrained(trained)
@@ -88,3 +89,42 @@ def test_lerobot_eval_rolls_out_in_the_playroom(trained, tmp_path):
     )
     info = json.loads((tmp_path / "eval" / "eval_info.json").read_text())
     assert info["overall"]["n_episodes"] == 1
+
+
+def test_lerobot_train_resumes_a_checkpoint_saved_with_the_old_field_names(trained, tmp_path):
+    """``--config_path=.../train_config.json --resume=true`` on a checkpoint whose config.json and
+    train_config.json name the decoder ``rnn_num_layers`` / ``rnn_hidden_size``: it loads as the new names
+    (one warning line) and the checkpoints it writes use the new names."""
+    from lerobot_play.policies.play_bc.configuration_play_bc import RENAMED_FIELDS
+
+    run = tmp_path / "run"
+    shutil.copytree(trained.parents[2], run, symlinks=True)
+    checkpoint = run / "checkpoints" / "last" / "pretrained_model"
+    old = {new: old for old, new in RENAMED_FIELDS.items()}
+    for name in ("config.json", "train_config.json"):
+        saved = json.loads((checkpoint / name).read_text())
+        policy = saved if name == "config.json" else saved["policy"]
+        renamed = {old.get(k, k): v for k, v in policy.items()}
+        (checkpoint / name).write_text(
+            json.dumps(renamed if name == "config.json" else {**saved, "policy": renamed})
+        )
+    out = _run(
+        [
+            str(BIN / "lerobot-train"),
+            f"--config_path={checkpoint / 'train_config.json'}",
+            "--resume=true",
+            "--steps=6",
+            "--save_freq=6",
+            f"--output_dir={run}",
+        ]
+    )
+    assert (
+        "PlayBCConfig: read the old field names rnn_num_layers=1 as decoder_num_layers, rnn_hidden_size=32 as "
+        "decoder_hidden_size (saved configs use the new names)"
+    ) in out.stdout + out.stderr
+    resumed = run / "checkpoints" / "000006" / "pretrained_model"
+    for name in ("config.json", "train_config.json"):
+        saved = json.loads((resumed / name).read_text())
+        policy = saved if name == "config.json" else saved["policy"]
+        assert (policy["decoder_num_layers"], policy["decoder_hidden_size"]) == (1, 32)
+        assert not set(RENAMED_FIELDS) & set(policy)

@@ -24,7 +24,7 @@ from lerobot_play.policies.play_bc.modeling_play_bc import PlayBCPolicy
             r"window_max_length \(32\) must be >= window_min",
         ),
         ({"temperature": 0.0}, r"PlayBCConfig.temperature must be > 0, got 0.0"),
-        ({"rnn_hidden_size": 0}, r"PlayBCConfig.rnn_hidden_size must be >= 1, got 0"),
+        ({"decoder_hidden_size": 0}, r"PlayBCConfig.decoder_hidden_size must be >= 1, got 0"),
         (
             {
                 "normalization_mapping": {
@@ -47,12 +47,12 @@ def test_dataset_without_environment_state_is_refused(tmp_path):
 
     ds = LeRobotDataset("local/x", root=write_play_dataset(tmp_path / "ds", (10,), features=features))
     with pytest.raises(ValueError, match=r"needs input feature 'observation.environment_state'"):
-        make_policy(PlayBCConfig(device="cpu", rnn_hidden_size=8), ds_meta=ds.meta)
+        make_policy(PlayBCConfig(device="cpu", decoder_hidden_size=8), ds_meta=ds.meta)
 
 
 def test_dataset_with_other_widths_than_the_checkpoint_is_refused(tmp_path, play_dataset):
     """Fine-tuning a checkpoint (8 + 11 state) on data with a 12-D environment state: clear error at start."""
-    cfg = PlayBCConfig(device="cpu", rnn_hidden_size=8, num_mixture_components=2, push_to_hub=False)
+    cfg = PlayBCConfig(device="cpu", decoder_hidden_size=8, num_mixture_components=2, push_to_hub=False)
     make_policy(cfg, ds_meta=play_dataset.meta).save_pretrained(tmp_path / "ckpt")
 
     features = dataset_features()
@@ -72,7 +72,7 @@ def test_dataset_with_other_widths_than_the_checkpoint_is_refused(tmp_path, play
     ):
         make_policy(loaded, ds_meta=meta)
     # and a config built for other widths cannot load the checkpoint's tensors
-    other = PlayBCConfig(device="cpu", rnn_hidden_size=8, num_mixture_components=2)
+    other = PlayBCConfig(device="cpu", decoder_hidden_size=8, num_mixture_components=2)
     other.input_features = {**loaded.input_features}
     other.input_features[OBS_STATE] = type(loaded.input_features[OBS_STATE])(
         type=loaded.input_features[OBS_STATE].type, shape=(9,)
@@ -85,7 +85,7 @@ def test_dataset_with_other_widths_than_the_checkpoint_is_refused(tmp_path, play
 
 
 def test_acting_on_observations_of_the_wrong_width_names_the_key(play_dataset):
-    policy = make_policy(PlayBCConfig(device="cpu", rnn_hidden_size=8), ds_meta=play_dataset.meta)
+    policy = make_policy(PlayBCConfig(device="cpu", decoder_hidden_size=8), ds_meta=play_dataset.meta)
     with pytest.raises(
         ValueError, match=r"'observation.environment_state' has shape \(2, 10\); expected \(B, 11\)"
     ):
@@ -99,7 +99,7 @@ def test_acting_on_observations_of_the_wrong_width_names_the_key(play_dataset):
 
 def test_frame_batch_without_a_table_is_refused(play_dataset):
     policy = PlayBCPolicy(
-        make_policy(PlayBCConfig(device="cpu", rnn_hidden_size=8), ds_meta=play_dataset.meta).config
+        make_policy(PlayBCConfig(device="cpu", decoder_hidden_size=8), ds_meta=play_dataset.meta).config
     )
     frame = {OBS_STATE: torch.zeros(2, 8), OBS_ENV_STATE: torch.zeros(2, 11), "action": torch.zeros(2, 8)}
     with pytest.raises(RuntimeError, match="holds no window table"):

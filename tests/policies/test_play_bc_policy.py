@@ -15,7 +15,12 @@ OBS_KEYS = (OBS_STATE, OBS_ENV_STATE)
 
 
 def small_config(**overrides) -> PlayBCConfig:
-    fields = {"rnn_hidden_size": 64, "rnn_num_layers": 1, "num_mixture_components": 3, "device": "cpu"}
+    fields = {
+        "decoder_hidden_size": 64,
+        "decoder_num_layers": 1,
+        "num_mixture_components": 3,
+        "device": "cpu",
+    }
     return PlayBCConfig(push_to_hub=False, **{**fields, **overrides})
 
 
@@ -157,7 +162,7 @@ def test_deterministic_modes_repeat_without_seeding(play_dataset):
 
 
 def test_save_load_round_trip_gives_identical_actions(play_dataset, tmp_path):
-    policy, pre, post = build(play_dataset, rnn_type="gru", rnn_num_layers=2)
+    policy, pre, post = build(play_dataset, rnn_type="gru", decoder_num_layers=2)
     optimizer = torch.optim.Adam(policy.parameters(), lr=1e-3)
     batches = frame_batches(play_dataset)
     for _ in range(3):  # move away from the initialisation

@@ -30,7 +30,7 @@ def _episode_frames(table, start, length):
 
 
 def test_previous_rows_stay_inside_the_episode(play_dataset):
-    policy = _policy(play_dataset, PlayBCConfig(rnn_hidden_size=16, **SMALL))
+    policy = _policy(play_dataset, PlayBCConfig(decoder_hidden_size=16, **SMALL))
     table = policy._table  # episodes of 5, 40, 70, 90 frames: they start at rows 0, 5, 45, 115
     rows = torch.tensor([0, 1, 4, 5, 6, 45, 114, 115, 204])
     assert table.previous_rows(rows).tolist() == [0, 0, 3, 5, 5, 45, 113, 115, 203]
@@ -41,7 +41,7 @@ def test_previous_rows_stay_inside_the_episode(play_dataset):
 
 @pytest.mark.parametrize("config_cls", [PlayBCConfig, GCBCConfig, LMPConfig])
 def test_scale_is_fitted_on_the_training_set_and_saved(play_dataset, tmp_path, config_cls):
-    extra = {"rnn_hidden_size": 16} if config_cls is PlayBCConfig else GOAL_SMALL
+    extra = {"decoder_hidden_size": 16} if config_cls is PlayBCConfig else GOAL_SMALL
     policy = _policy(play_dataset, config_cls(**{**SMALL, **extra}))
     delta = next(m for m in policy.modules() if isinstance(m, StateDelta))
     encode = getattr(policy.config, "encode_states", None)  # the goal policies' state encoding
@@ -58,7 +58,7 @@ def test_scale_is_fitted_on_the_training_set_and_saved(play_dataset, tmp_path, c
 
 def test_play_bc_acting_step_by_step_equals_the_training_pass(play_dataset):
     """From an episode start the acting deltas (zero first, then s_t - s_{t-1}) are the training ones."""
-    policy = _policy(play_dataset, PlayBCConfig(rnn_hidden_size=16, action_selection="mean", **SMALL))
+    policy = _policy(play_dataset, PlayBCConfig(decoder_hidden_size=16, action_selection="mean", **SMALL))
     frames = _episode_frames(policy._table, start=45, length=12)  # episode 2 from its first frame
     x = policy._state_input(frames, window=True)  # (1, T, 19)
     expected = policy.model(x, previous=x[:, 0]).mean()[0]  # (T, A)
@@ -118,7 +118,9 @@ def test_delta_is_clipped_and_fit_checks_its_input():
 
 def test_off_by_default_and_old_checkpoints_keep_their_shapes(play_dataset):
     """The paper's default reads s_t only: no StateDelta module, the input widths of before."""
-    policy = _policy(play_dataset, PlayBCConfig(rnn_hidden_size=16, num_mixture_components=3, device="cpu"))
+    policy = _policy(
+        play_dataset, PlayBCConfig(decoder_hidden_size=16, num_mixture_components=3, device="cpu")
+    )
     assert policy.model.delta is None
     assert policy.model.core.rnn.input_size == 19
     assert policy.model.head.proj.in_features == 16
@@ -126,11 +128,13 @@ def test_off_by_default_and_old_checkpoints_keep_their_shapes(play_dataset):
 
 
 def test_a_missing_or_unexpected_state_change_is_refused(play_dataset):
-    policy = _policy(play_dataset, PlayBCConfig(rnn_hidden_size=16, **SMALL))
+    policy = _policy(play_dataset, PlayBCConfig(decoder_hidden_size=16, **SMALL))
     x = torch.zeros(2, 19)
     state = policy.model.core.initial_state(2, x.device, x.dtype)
     with pytest.raises(ValueError, match="state_delta_input=True but given no state change"):
         policy.model.step(x, state)
-    plain = _policy(play_dataset, PlayBCConfig(rnn_hidden_size=16, num_mixture_components=3, device="cpu"))
+    plain = _policy(
+        play_dataset, PlayBCConfig(decoder_hidden_size=16, num_mixture_components=3, device="cpu")
+    )
     with pytest.raises(ValueError, match="state_delta_input=False but given a state change"):
         plain.model.step(x, state, torch.zeros(2, 19))

@@ -42,6 +42,12 @@ CASES = [
     ),
     (
         "train",
+        ["--policy.type=play_bc", "--policy.rnn_hidden_size=64", "--policy.decoder_hidden_size=128"],
+        "error: PlayBCConfig.rnn_hidden_size=64 and decoder_hidden_size=128: rnn_hidden_size is the old name "
+        "of decoder_hidden_size; give decoder_hidden_size only",
+    ),
+    (
+        "train",
         ["--policy.type=lmp", "--policy.kl_beta=-1"],
         "error: LMPConfig.kl_beta must be >= 0, got -1.0",
     ),

@@ -7,14 +7,24 @@ discretized logistics over 256 bins per action dimension, windows of 32-64 steps
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import logging
+from dataclasses import dataclass, field, fields
+from typing import Any
 
+import draccus
+from draccus.parsers.encoding import encode_choice
 from lerobot.configs import NormalizationMode, PreTrainedConfig
 
 from lerobot_play.config_checks import config_check
 from lerobot_play.policies.common.discretized_logistic import SELECTION_MODES
 from lerobot_play.policies.common.play_config import PlayPolicyConfig, default_normalization
 from lerobot_play.policies.common.recurrent import RNN_TYPES
+
+logger = logging.getLogger(__name__)
+
+# Old field name -> new name. Play-BC's decoder knobs carry the names LMP and GCBC use
+# (decoder_num_layers, decoder_hidden_size); configs and checkpoints with the old names still load.
+RENAMED_FIELDS = {"rnn_num_layers": "decoder_num_layers", "rnn_hidden_size": "decoder_hidden_size"}
 
 
 @PreTrainedConfig.register_subclass("play_bc")
@@ -25,9 +35,9 @@ class PlayBCConfig(PlayPolicyConfig):
     Args:
         normalization_mapping: normalization per feature type. ``ACTION`` must stay ``MIN_MAX``: it maps
             each action dimension's dataset ``[min, max]`` onto the head's bin range ``[-1, 1]``.
-        rnn_type: recurrent cell, ``"lstm"`` (paper) or ``"gru"``.
-        rnn_num_layers: stacked recurrent layers (paper: 2).
-        rnn_hidden_size: units per recurrent layer (paper: 2048; 256 is the CPU size).
+        rnn_type: recurrent cell of the action decoder, ``"lstm"`` (paper) or ``"gru"``.
+        decoder_num_layers: stacked recurrent layers of the action decoder (paper: 2).
+        decoder_hidden_size: units per recurrent layer (paper: 2048; 256 is the CPU size).
         num_mixture_components: logistic components per action dimension.
         num_action_bins: bins per action dimension (paper: 256, i.e. 8-bit actions).
         log_scale_min: lower clamp on each component's log-scale (PixelCNN++ uses -7).
@@ -46,16 +56,19 @@ class PlayBCConfig(PlayPolicyConfig):
         optimizer_betas: Adam betas.
         optimizer_weight_decay: Adam weight decay.
         optimizer_grad_clip_norm: gradient-norm clip applied by ``lerobot-train``.
+        rnn_num_layers: old name of ``decoder_num_layers``, read from configs and checkpoints that still
+            use it (with a warning) and never written; None: not given.
+        rnn_hidden_size: old name of ``decoder_hidden_size``, likewise.
     """
 
     # Inputs / outputs.
     n_obs_steps: int = 1
     normalization_mapping: dict[str, NormalizationMode] = field(default_factory=default_normalization)
 
-    # Network.
+    # Network: the recurrent action decoder (the names LMP and GCBC give theirs) and its head.
     rnn_type: str = "lstm"
-    rnn_num_layers: int = 2
-    rnn_hidden_size: int = 2048
+    decoder_num_layers: int = 2
+    decoder_hidden_size: int = 2048
     num_mixture_components: int = 10
     num_action_bins: int = 256
     log_scale_min: float = -7.0
@@ -76,13 +89,23 @@ class PlayBCConfig(PlayPolicyConfig):
     optimizer_weight_decay: float = 0.0
     optimizer_grad_clip_norm: float = 10.0
 
+    # Old names (see RENAMED_FIELDS): read, mapped onto the new ones, never saved.
+    rnn_num_layers: int | None = None
+    rnn_hidden_size: int | None = None
+
     @config_check
     def __post_init__(self) -> None:
+        self._take_renamed_fields()
         super().__post_init__()
         self._check_choice("rnn_type", self.rnn_type, RNN_TYPES)
         self._check_choice("action_selection", self.action_selection, SELECTION_MODES)
         self._check_input_skip()
-        for name in ("rnn_num_layers", "rnn_hidden_size", "num_mixture_components", "window_min_length"):
+        for name in (
+            "decoder_num_layers",
+            "decoder_hidden_size",
+            "num_mixture_components",
+            "window_min_length",
+        ):
             if getattr(self, name) < 1:
                 raise ValueError(f"PlayBCConfig.{name} must be >= 1, got {getattr(self, name)}")
         if self.num_action_bins < 2:
@@ -103,3 +126,39 @@ class PlayBCConfig(PlayPolicyConfig):
                 f"PlayBCConfig.normalization_mapping['ACTION'] must be MIN_MAX (the action bins span the "
                 f"dataset's [min, max]), got {action_mode}"
             )
+
+    def _take_renamed_fields(self) -> None:
+        """Move values given under an old name (in a config.json, a train_config.json or a
+        ``--policy.<old>=`` flag) onto the new names, with one warning line."""
+        taken = []
+        for old, new in RENAMED_FIELDS.items():
+            value = getattr(self, old)
+            if value is None:
+                continue
+            current = getattr(self, new)
+            if current not in (value, _DEFAULTS[new]):
+                raise ValueError(
+                    f"PlayBCConfig.{old}={value!r} and {new}={current!r}: {old} is the old name of {new}; "
+                    f"give {new} only"
+                )
+            setattr(self, new, value)
+            setattr(self, old, None)
+            taken.append(f"{old}={value!r} as {new}")
+        if taken:
+            logger.warning(
+                "PlayBCConfig: read the old field names %s (saved configs use the new names)",
+                ", ".join(taken),
+            )
+
+
+_DEFAULTS = {f.name: f.default for f in fields(PlayBCConfig)}
+
+
+@draccus.encode.register(PlayBCConfig)
+def encode_play_bc_config(config: PlayBCConfig, declared_type: type | None = None) -> dict[str, Any]:
+    """Encode as draccus does (the ``type`` key, then every field), less the old names: a saved config.json
+    or train_config.json names only ``decoder_num_layers`` / ``decoder_hidden_size``."""
+    encoded = encode_choice(config, PreTrainedConfig)
+    for old in RENAMED_FIELDS:
+        encoded.pop(old, None)
+    return encoded

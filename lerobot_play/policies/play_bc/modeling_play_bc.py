@@ -215,10 +215,12 @@ class PlayBCNetwork(nn.Module):
         delta_dim = config.state_delta_dim
         self.delta = StateDelta(config.state_dim, config.input_clip) if delta_dim else None
         core_input = config.state_dim + delta_dim
-        self.core = RecurrentCore(core_input, config.rnn_hidden_size, config.rnn_num_layers, config.rnn_type)
+        self.core = RecurrentCore(
+            core_input, config.decoder_hidden_size, config.decoder_num_layers, config.rnn_type
+        )
         self.skip = make_input_skip(core_input, config.input_skip_size)
         self.head = DiscretizedLogisticHead(
-            head_input_size(config.rnn_hidden_size, self.delta, self.skip),
+            head_input_size(config.decoder_hidden_size, self.delta, self.skip),
             config.action_dim,
             config.num_mixture_components,
             num_bins=config.num_action_bins,
