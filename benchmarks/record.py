@@ -4,9 +4,8 @@ Measures, in one run, on one core (the process is pinned to one CPU):
 
 1. ``record``: ``record_play`` into a fresh dataset (operator + env + writer + per-episode atomic commit);
 2. ``baseline``: ``record_play`` into a writer that stores nothing, so it takes the recording's exact steps
-   (operator, env, episode cuts and scene resets; before session 14 it ran the operator and env without the
-   recorder's resets, so its steps parted from the recording's after the first reset); and (1) again with
-   LeRobot's own per-row column encoding (``writer.ARROW_COLUMNS = False``), the before of the Arrow columns;
+   (operator, env, episode cuts and scene resets); and (1) again with LeRobot's own per-row column encoding
+   (``PlayDatasetWriter(use_arrow_columns=False)``), to compare the Arrow columns with;
 3. the per-episode writer costs on synthetic 1800-frame episodes: stock ``save_episode`` (with LeRobot's
    per-frame ``embed_images`` pass) vs ours without that pass, without and with the Arrow columns
    (:mod:`lerobot_play.datasets.arrow_columns`), and the whole crash-safe commit (save, close shards,
@@ -35,9 +34,8 @@ from pathlib import Path
 import numpy as np
 
 from lerobot_play.datasets import features as F
-from lerobot_play.datasets import writer as writer_module
 from lerobot_play.datasets.human_play import make_play_env, record_play
-from lerobot_play.datasets.writer import PlayDatasetWriter, _sealed_save, play_features
+from lerobot_play.datasets.writer import PlayDatasetWriter, play_features, sealed_save
 
 SYNTHETIC_FRAMES = 1800  # one 60 s episode
 
@@ -46,8 +44,13 @@ def _clock() -> tuple[float, float]:
     return time.perf_counter(), time.process_time()
 
 
-def bench_record(root: Path, frames: int, episode_frames: int, seed: int) -> tuple[float, float, int]:
-    return _timed_record(lambda: PlayDatasetWriter(root, producer="bench"), frames, episode_frames, seed)
+def bench_record(
+    root: Path, frames: int, episode_frames: int, seed: int, use_arrow_columns: bool = True
+) -> tuple[float, float, int]:
+    def open_writer():
+        return PlayDatasetWriter(root, producer="bench", use_arrow_columns=use_arrow_columns)
+
+    return _timed_record(open_writer, frames, episode_frames, seed)
 
 
 def _timed_record(open_writer, frames: int, episode_frames: int, seed: int) -> tuple[float, float, int]:
@@ -61,7 +64,7 @@ def _timed_record(open_writer, frames: int, episode_frames: int, seed: int) -> t
 
 
 class _NullWriter:
-    """The writer interface :func:`record_play` uses, storing nothing: the baseline takes the recording's
+    """The writer interface :func:`record_play` uses (``human_play.PlayWriter``), storing nothing: the baseline takes the recording's
     exact steps (the same episode cuts and scene resets), so record/baseline is the writer's cost alone."""
 
     camera_names: tuple[str, ...] = ()
@@ -72,7 +75,9 @@ class _NullWriter:
     def start_episode(self, seed: int, source: str | None = None) -> None:
         pass
 
-    def add_frame(self, state, environment_state, action, images=None) -> None:
+    def add_frame(
+        self, state, environment_state, action, images=None, *, behaviour=None, attempt_index=None
+    ) -> None:
         pass
 
     def discard_episode(self) -> None:
@@ -105,8 +110,10 @@ def _fill(ds_or_writer, rng: np.random.Generator, writer_api: bool) -> None:
                     F.OBS_ENV_STATE: e.astype(np.float32),
                     F.ACTION: a.astype(np.float32),
                     F.SOURCE_KEY: "human",
-                    "episode_seed": np.array([0]),
-                    "producer": "bench",
+                    F.EPISODE_SEED_KEY: np.array([0]),
+                    F.PRODUCER_KEY: "bench",
+                    F.BEHAVIOUR_KEY: "human",
+                    F.ATTEMPT_INDEX_KEY: np.array([F.NO_ATTEMPT]),
                     "task": "play",
                 }
             )
@@ -126,18 +133,16 @@ def bench_writer_paths(tmp: Path, episodes: int = 3) -> dict[str, float]:
     )
     for name, sealed, arrow in variants:
         times = []
-        writer_module.ARROW_COLUMNS = arrow
         for _ in range(episodes):
             _fill(ds, rng, writer_api=False)
             t = time.perf_counter()
             if sealed:
-                with _sealed_save(ds):
+                with sealed_save(ds, use_arrow_columns=arrow):
                     ds.save_episode()
             else:
                 ds.save_episode()
             times.append(time.perf_counter() - t)
         out[name] = float(np.median(times))
-    writer_module.ARROW_COLUMNS = True
     ds.finalize()
     times = []
     with PlayDatasetWriter(tmp / "ours", producer="bench") as writer:
@@ -168,9 +173,8 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp(prefix="bench_record_"))
     try:
         paths = bench_writer_paths(tmp)
-        writer_module.ARROW_COLUMNS = False
-        old_wall, _, old_frames = bench_record(tmp / "play_stock_columns", frames, episode_frames, args.seed)
-        writer_module.ARROW_COLUMNS = True
+        stock_columns = tmp / "play_stock_columns"
+        old_wall, _, old_frames = bench_record(stock_columns, frames, episode_frames, args.seed, False)
         base_runs, rec_runs = [], []
         for i in range(args.repeats):
             base_runs.append(bench_baseline(frames, episode_frames, args.seed))

@@ -15,7 +15,7 @@ How an episode is committed (:meth:`PlayDatasetWriter.save_episode`):
 
 1. ``save_episode`` on the live dataset, then its two parquet writers are closed, so every shard has a
    footer. Each episode therefore gets its own data / episodes-metadata / video file (the file-size
-   limits are lowered in memory while saving, see :func:`_sealed_save`), and a file is never written
+   limits are lowered in memory while saving, see :func:`sealed_save`), and a file is never written
    again once closed.
 2. The live dataset is snapshotted into ``.DIR.next`` (hard links for the immutable shards, copies for
    ``info.json``, ``stats.json``, ``tasks.parquet``) and swapped into ``DIR`` with one atomic
@@ -76,8 +76,6 @@ _PUBLISHED_PARTS = ("meta", "data", "videos")
 _IMMUTABLE_PREFIXES = ("data", "videos", "meta/episodes")
 _TINY_FILE_SIZE_MB = 1e-9  # below any real shard: forces one new file per episode while saving
 _embed_lock = threading.Lock()
-ARROW_COLUMNS = True
-"""Build each episode's table from Arrow columns (:func:`_sealed_save`); False: LeRobot's own path."""
 
 
 def play_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)) -> dict:
@@ -87,8 +85,9 @@ def play_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, int
 
 
 @contextlib.contextmanager
-def _sealed_save(dataset) -> Iterator[None]:
-    """Scope two narrow overrides of LeRobot internals around one ``save_episode`` call.
+def sealed_save(dataset, use_arrow_columns: bool = True) -> Iterator[None]:
+    """Scope narrow overrides of LeRobot internals around one ``save_episode`` call of ``dataset`` (a
+    ``LeRobotDataset`` being written), as :meth:`PlayDatasetWriter.save_episode` does.
 
     - ``embed_images`` (a per-frame ``datasets.map`` that costs ~1 s per 1800 frames) is skipped when the
       dataset has no ``image``-dtype feature: it only embeds image bytes, and ``video`` features are not
@@ -100,7 +99,7 @@ def _sealed_save(dataset) -> Iterator[None]:
       lookups (new tasks are registered before them), so the answers are the same.
     - The episode's plain columns reach ``datasets.Dataset.from_dict`` as Arrow arrays, which skips its
       per-row Python encoding and builds the same table (:mod:`lerobot_play.datasets.arrow_columns`);
-      off when :data:`ARROW_COLUMNS` is False.
+      off with ``use_arrow_columns=False`` (LeRobot's own encoding, e.g. to measure the difference).
     """
     from lerobot.datasets import dataset_writer
     from lerobot.datasets.io_utils import write_info
@@ -115,7 +114,7 @@ def _sealed_save(dataset) -> Iterator[None]:
         info.data_files_size_in_mb = info.video_files_size_in_mb = _TINY_FILE_SIZE_MB
         dataset.meta.get_task_index = _remembering(dataset.meta.get_task_index)  # instance attribute
         try:
-            with arrow_columns(dataset_writer) if ARROW_COLUMNS else contextlib.nullcontext():
+            with arrow_columns(dataset_writer) if use_arrow_columns else contextlib.nullcontext():
                 yield
         finally:
             del dataset.meta.get_task_index  # back to the class's method
@@ -155,6 +154,8 @@ class PlayDatasetWriter:
             writer fills in the command line, the versions, the producer and the episode range.
         behaviour: the ``behaviour`` of frames added without one (default: ``source``, e.g. ``cloned``);
             their ``attempt_index`` is ``features.NO_ATTEMPT``.
+        use_arrow_columns: build each episode's table from Arrow columns (default); False: LeRobot's own
+            per-row encoding, the same files more slowly (:func:`sealed_save`).
 
     Raises:
         FileExistsError: ``root`` exists and ``resume`` is False, or ``root`` is not a dataset.
@@ -177,6 +178,7 @@ class PlayDatasetWriter:
         fps: int = F.FPS,
         provenance: dict | None = None,
         behaviour: str | None = None,
+        use_arrow_columns: bool = True,
     ) -> None:
         if source not in F.SOURCES:
             raise ValueError(f"source={source!r} is not one of {F.SOURCES}")
@@ -186,6 +188,7 @@ class PlayDatasetWriter:
         self.source = source
         self.producer = producer
         self.fps = fps
+        self.use_arrow_columns = use_arrow_columns
         self.features = play_features(tuple(camera_names), image_size)
         self.camera_names = tuple(camera_names)
         # Frames without images are buffered here and handed to LeRobot once per episode: the same
@@ -404,7 +407,7 @@ class PlayDatasetWriter:
             raise RuntimeError("save_episode() with no frames; call start_episode() and add_frame() first")
         dataset = self._live_dataset()
         with _deferred_sigint():  # Ctrl-C during a commit takes effect right after it
-            with _sealed_save(dataset):
+            with sealed_save(dataset, self.use_arrow_columns):
                 rows = episode["rows"]
                 dataset.save_episode(None if rows is None else self._episode_data(episode, rows))
             dataset.writer.close_writer()  # data shard footer

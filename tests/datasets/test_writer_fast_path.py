@@ -13,13 +13,12 @@ import pytest
 from lerobot.datasets import dataset_writer
 
 from lerobot_play.datasets import features as F
-from lerobot_play.datasets import writer as writer_module
 from lerobot_play.datasets.arrow_columns import to_arrow
 from lerobot_play.datasets.writer import PlayDatasetWriter
 
 
-def _record(root: Path, buffered: bool, episodes: list[list[tuple]]) -> None:
-    with PlayDatasetWriter(root, producer="unit") as writer:
+def _record(root: Path, buffered: bool, episodes: list[list[tuple]], use_arrow_columns: bool = True) -> None:
+    with PlayDatasetWriter(root, producer="unit", use_arrow_columns=use_arrow_columns) as writer:
         writer._buffered = buffered
         for ep, frames in enumerate(episodes):
             writer.start_episode(seed=1000 + ep, source="human" if ep % 2 else "random")
@@ -66,12 +65,11 @@ def test_buffered_path_is_bit_identical_to_per_frame_path(tmp_path):
 
 
 @pytest.mark.parametrize("buffered", [True, False])
-def test_arrow_columns_write_the_bits_of_lerobots_own_encoding(tmp_path, monkeypatch, buffered):
+def test_arrow_columns_write_the_bits_of_lerobots_own_encoding(tmp_path, buffered):
     episodes = _episodes(np.random.default_rng(1))
     fast, slow = tmp_path / "arrow", tmp_path / "stock"
     _record(fast, buffered, episodes)
-    monkeypatch.setattr(writer_module, "ARROW_COLUMNS", False)
-    _record(slow, buffered, episodes)
+    _record(slow, buffered, episodes, use_arrow_columns=False)
     _assert_same_files(fast, slow)
     assert dataset_writer.datasets is datasets  # the module is restored after every save
 
