@@ -92,16 +92,11 @@ def build(name: str, root: Path, batch_size: int, num_workers: int | None):
 
 def windows_in_ram(policy, batch: dict) -> dict:
     """The (B, T, D) windows the policy's attempt relabelling cuts for a loader batch, as a windowed batch."""
-    from lerobot_play.policies.common.relabelling import redraw_starts
     from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
 
-    src, pc = policy._source, policy.config
-    index = batch[INDEX_KEY]
-    if src.goal_rows is not None and pc.goal_relabelling == "attempts":
-        starts = torch.nonzero(src.goal_rows >= 0).squeeze(1)
-        index, _ = redraw_starts(index, src.goal_rows, starts, src.table.first_index, None)
-    lengths = (pc.window_min_length, pc.window_max_length)
-    win = src.table.windows(index, *lengths, None, pc.goal_lookahead, pc.step_goal_horizon, src.goal_rows)
+    if policy.window_source is None:
+        raise RuntimeError(f"{policy.name} was built without dataset_meta: no training windows in RAM")
+    win, _ = policy.window_source.gather(batch[INDEX_KEY])
     return {**win.values, PAD_MASK_KEY: win.is_pad}
 
 
@@ -168,22 +163,18 @@ def time_shares(step, batches: list[dict]) -> str:
 
 def one_update_s(policy: nn.Module, batch: dict, dtype: torch.dtype | None, reps: int = 5) -> float:
     """Median seconds of forward + backward + Adam step on ``batch`` under ``dtype`` autocast (None: off)."""
-    from lerobot_play.policies.common import precision
-
+    # ``forward`` without its ``recurrent_autocast`` wrapper: no float32 fallback where the probe fails
+    forward = type(policy).forward.__wrapped__
     optimizer = torch.optim.Adam(policy.parameters(), lr=1e-4)
-    probe, precision.autocast_supported = precision.autocast_supported, lambda *_: True  # no fallback
     times = []
-    try:
-        for _ in range(reps + 1):
-            t0 = time.perf_counter()
-            with torch.autocast("cpu", dtype=dtype or torch.float32, enabled=dtype is not None):
-                loss, _ = policy(batch)
-            loss.backward()
-            optimizer.step()
-            optimizer.zero_grad()
-            times.append(time.perf_counter() - t0)
-    finally:
-        precision.autocast_supported = probe
+    for _ in range(reps + 1):
+        t0 = time.perf_counter()
+        with torch.autocast("cpu", dtype=dtype or torch.float32, enabled=dtype is not None):
+            loss, _ = forward(policy, batch)
+        loss.backward()
+        optimizer.step()
+        optimizer.zero_grad()
+        times.append(time.perf_counter() - t0)
     return statistics.median(times[1:])
 
 

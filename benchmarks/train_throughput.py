@@ -110,6 +110,14 @@ def build(root: Path, num_workers: int | None, batch_size: int):
     return cfg, dataset, policy, pre, optimizer, scheduler, accelerator, loader
 
 
+def windows_in_ram(table, policy_cfg, batch: dict) -> dict:
+    """The (B, T, D) windows Play-BC's ``forward`` cuts for a loader batch, as a windowed batch."""
+    if table is None:
+        raise RuntimeError("the policy was built without dataset_meta: no training windows in RAM")
+    win = table.windows(batch["index"], policy_cfg.window_min_length, policy_cfg.window_max_length)
+    return {**win.values, "action_is_pad": win.is_pad}
+
+
 def _worker_kwargs(cfg) -> dict:
     """lerobot-train's own DataLoader worker settings (LeRobot 0.7 ``lerobot_train.train``)."""
     workers = cfg.num_workers > 0
@@ -159,11 +167,10 @@ def main() -> None:
     # The in-memory windows: gathered once from the same loader's batches, held as tensors.
     per_round = max(1, args.steps // args.rounds)
     n_batches = per_round * args.rounds + WARMUP_STEPS
-    table, pc = accelerator.unwrap_model(policy)._table, cfg.policy
+    table = accelerator.unwrap_model(policy).frame_table
     held, it = [], iter(loader)
     for _ in range(n_batches):
-        win = table.windows(next(it)["index"], pc.window_min_length, pc.window_max_length)
-        held.append({**win.values, "action_is_pad": win.is_pad})
+        held.append(windows_in_ram(table, cfg.policy, next(it)))
     meters = {k: AverageMeter(k, ":.3f") for k in ("loss", "grad_norm", "lr", "update_s", "dataloading_s")}
 
     def tracker():

@@ -41,10 +41,10 @@ def test_table_goal_is_the_last_real_state_of_the_window(tiny_policy, goal_datas
     policy = tiny_policy(policy_type)
     ends = torch.tensor(list(goal_dataset_meta.episodes["dataset_to_index"]))  # (E,) one past each last frame
     starts = torch.tensor([0, 25, 29, 31, 79, 85, 99, 150, 159])  # late starts of episodes 0, 1, 2, 3
-    frames = policy._source.table.frames(starts)
+    frames = policy.window_source.table.frames(starts)
     batch = {"index": starts, **frames}
     torch.manual_seed(0)
-    windows = policy._source.windows(batch)
+    windows = policy.window_source.windows(batch)
     denorm = _frame_and_episode_columns(goal_dataset_meta)
     goal_frames = [denorm(v) for v in windows.goal[:, 0].tolist()]
     for start, length, goal_frame in zip(starts.tolist(), windows.lengths.tolist(), goal_frames, strict=True):

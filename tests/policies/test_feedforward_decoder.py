@@ -29,7 +29,7 @@ def _policy(play_dataset, config):
 
 
 def _frames(policy, start, length):
-    table = policy._source.table
+    table = policy.window_source.table
     rows = torch.arange(start, start + length)
     return table, {key: col[rows].unsqueeze(0) for key, col in table.columns.items()}
 

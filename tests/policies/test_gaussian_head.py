@@ -92,7 +92,7 @@ def test_gcbc_learns_the_mean_action_and_round_trips(play_dataset, tmp_path):
     policy.save_pretrained(tmp_path)
     loaded = type(policy).from_pretrained(tmp_path).eval()
     assert loaded.config.action_head == "gaussian" and loaded.decoder.head.std == 0.2
-    table = policy._source.table
+    table = policy.window_source.table
     obs = {k: table.columns[k][40:43] for k in (OBS_STATE, OBS_ENV_STATE)}
     obs[OBS_GOAL] = torch.cat([table.columns[OBS_STATE][60:63], table.columns[OBS_ENV_STATE][60:63]], dim=-1)
     policy.reset()
@@ -109,7 +109,7 @@ def test_lmp_trains_with_the_gaussian_head(play_dataset):
     loss.backward()
     assert torch.isfinite(loss) and policy.model.decoder.head.proj.weight.grad.abs().sum() > 0
     policy.eval().reset()
-    table = policy._source.table
+    table = policy.window_source.table
     obs = {k: table.columns[k][40:42] for k in (OBS_STATE, OBS_ENV_STATE)}
     obs[OBS_GOAL] = torch.cat([obs[OBS_STATE], obs[OBS_ENV_STATE]], dim=-1)
     action = policy.select_action(obs)

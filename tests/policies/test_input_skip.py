@@ -22,7 +22,7 @@ def _policy(play_dataset, config):
 
 
 def _frames(policy, start, length):
-    table = policy._table if hasattr(policy, "_table") else policy._source.table
+    table = policy.frame_table if hasattr(policy, "frame_table") else policy.window_source.table
     rows = torch.arange(start, start + length)
     return table, {key: col[rows].unsqueeze(0) for key, col in table.columns.items()}
 

@@ -108,7 +108,7 @@ def test_table_batch_equals_the_same_windows_given_directly(play_dataset):
     torch.manual_seed(5)
     loss_from_index, _ = policy(frames)
     torch.manual_seed(5)
-    win = policy._table.windows(
+    win = policy.frame_table.windows(
         frames["index"], policy.config.window_min_length, policy.config.window_max_length
     )
     direct = {**win.values, PAD_MASK_KEY: win.is_pad}
@@ -176,7 +176,7 @@ def test_save_load_round_trip_gives_identical_actions(play_dataset, tmp_path):
     assert not any("table" in k for k in policy.state_dict())
 
     loaded = PlayBCPolicy.from_pretrained(tmp_path)  # no dataset_meta: the inference path
-    assert loaded._table is None and loaded.config.rnn_type == "gru"
+    assert loaded.frame_table is None and loaded.config.rnn_type == "gru"
     pre2, post2 = make_pre_post_processors(loaded.config, pretrained_path=str(tmp_path))
     obs = _obs_seq(play_dataset)
     policy.eval()

@@ -20,7 +20,7 @@ def _policy(play_dataset, config):
 
 
 def _training_table(policy):
-    return policy._table if hasattr(policy, "_table") else policy._source.table
+    return policy.frame_table if hasattr(policy, "frame_table") else policy.window_source.table
 
 
 def _episode_frames(table, start, length):
@@ -31,7 +31,7 @@ def _episode_frames(table, start, length):
 
 def test_previous_rows_stay_inside_the_episode(play_dataset):
     policy = _policy(play_dataset, PlayBCConfig(decoder_hidden_size=16, **SMALL))
-    table = policy._table  # episodes of 5, 40, 70, 90 frames: they start at rows 0, 5, 45, 115
+    table = policy.frame_table  # episodes of 5, 40, 70, 90 frames: they start at rows 0, 5, 45, 115
     rows = torch.tensor([0, 1, 4, 5, 6, 45, 114, 115, 204])
     assert table.previous_rows(rows).tolist() == [0, 0, 3, 5, 5, 45, 113, 115, 203]
     win = table.windows(torch.tensor([5, 6]), 4, 4)
@@ -59,7 +59,7 @@ def test_scale_is_fitted_on_the_training_set_and_saved(play_dataset, tmp_path, c
 def test_play_bc_acting_step_by_step_equals_the_training_pass(play_dataset):
     """From an episode start the acting deltas (zero first, then s_t - s_{t-1}) are the training ones."""
     policy = _policy(play_dataset, PlayBCConfig(decoder_hidden_size=16, action_selection="mean", **SMALL))
-    frames = _episode_frames(policy._table, start=45, length=12)  # episode 2 from its first frame
+    frames = _episode_frames(policy.frame_table, start=45, length=12)  # episode 2 from its first frame
     x = policy._state_input(frames, window=True)  # (1, T, 19)
     expected = policy.model(x, previous=x[:, 0]).mean()[0]  # (T, A)
     policy.reset()
@@ -76,7 +76,7 @@ def test_gcbc_restart_keeps_the_previous_state_like_a_mid_episode_window(play_da
     window that starts there, whose first delta is taken from the frame before it."""
     config = GCBCConfig(**GOAL_SMALL, replan_every=4, action_selection="mean")
     policy = _policy(play_dataset, config)
-    table = policy._source.table
+    table = policy.window_source.table
     frames = _episode_frames(table, start=45, length=8)
     goal_raw = torch.cat([table.columns[OBS_STATE][60], table.columns[OBS_ENV_STATE][60]])  # as preprocessed
     acted = []

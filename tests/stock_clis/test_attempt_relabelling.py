@@ -32,7 +32,7 @@ def test_gcbc_windows_reach_their_attempts_success_state(recorded_play):
         "gcbc", device="cpu", decoder_type="mlp", decoder_hidden_size=16, push_to_hub=False
     )
     policy = make_policy(cfg, ds_meta=meta)
-    source = policy._source
+    source = policy.window_source
     goal_rows = source.goal_rows
     assert goal_rows is not None and (goal_rows >= 0).any()
     states, behaviour, attempt = _frames(recorded_play)

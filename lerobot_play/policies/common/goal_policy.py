@@ -34,7 +34,7 @@ from lerobot_play.policies.common.recurrent import RecurrentState
 from lerobot_play.policies.common.relabelling import redraw_starts, relabelled_goal_rows
 from lerobot_play.policies.common.state_delta import StateDelta
 from lerobot_play.policies.common.training_table import check_table_matches, load_frame_table
-from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY
+from lerobot_play.policies.common.windows import INDEX_KEY, PAD_MASK_KEY, WindowBatch
 
 ActionDistribution = DiscretizedLogisticMixture | FixedScaleGaussian
 """What a goal decoder's head returns: ``log_prob(x)`` (..., A) and ``select(mode, temperature)``."""
@@ -148,13 +148,18 @@ class GoalWindowSource:
             if config.goal_relabelling == "attempts":
                 self._starts = torch.nonzero(self.goal_rows >= 0).squeeze(1)
 
-    def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
-        """Windows starting at the batch's frames ``index`` (B,), each relabelled with a later state of its episode:
-        its relabelled goal (``goal_relabelling``) or its last real state."""
-        if INDEX_KEY not in batch:
-            raise KeyError(f"{self.config.type} training batch needs the absolute frame index {INDEX_KEY!r}")
-        cfg = self.config
-        index, kept = batch[INDEX_KEY], None
+    def gather(
+        self, index: Tensor, generator: torch.Generator | None = None
+    ) -> tuple[WindowBatch, Tensor | None]:
+        """The normalized table windows for start frames ``index`` (B,), before relabelling into inputs.
+
+        With ``goal_relabelling="attempts"`` a start outside every successful attempt is redrawn among the
+        frames inside one; a window is cut at its relabelled goal.
+
+        Returns:
+            The windows, and the (B,) bool mask of the starts kept as given (None: all kept).
+        """
+        cfg, kept = self.config, None
         if self._starts is not None:  # windows start only inside successful attempts
             if self.goal_rows is None:  # __init__ sets _starts from goal_rows
                 raise RuntimeError("attempt starts without relabelled goal rows")
@@ -164,6 +169,15 @@ class GoalWindowSource:
         win = self.table.windows(
             index, cfg.window_min_length, cfg.window_max_length, generator, self.goal_rows
         )
+        return win, kept
+
+    def windows(self, batch: dict[str, Tensor], generator: torch.Generator | None = None) -> TrainingWindows:
+        """Windows starting at the batch's frames ``index`` (B,), each relabelled with a later state of its episode:
+        its relabelled goal (``goal_relabelling``) or its last real state."""
+        if INDEX_KEY not in batch:
+            raise KeyError(f"{self.config.type} training batch needs the absolute frame index {INDEX_KEY!r}")
+        cfg = self.config
+        win, kept = self.gather(batch[INDEX_KEY], generator)
         first = {key: value[:, 0] for key, value in win.values.items()}
         if kept is not None:  # only the sampler's own frames can be checked against its batch
             kept_cpu = kept.cpu()

@@ -63,6 +63,13 @@ class GCBCPolicy(PreTrainedPolicy):
         self.reset()
 
     @property
+    def window_source(self) -> GoalWindowSource | None:
+        """The training set in RAM from which ``forward`` cuts its relabelled windows
+        (:class:`~lerobot_play.policies.common.goal_policy.GoalWindowSource`); None when built without
+        ``dataset_meta`` (a checkpoint loaded for acting)."""
+        return self._source
+
+    @property
     def device(self) -> torch.device:
         return self.decoder.head.proj.weight.device
 

@@ -91,6 +91,13 @@ class LMPPolicy(PreTrainedPolicy):
         self._previous = PreviousState()
         self.reset()
 
+    @property
+    def window_source(self) -> GoalWindowSource | None:
+        """The training set in RAM from which ``forward`` cuts its relabelled windows
+        (:class:`~lerobot_play.policies.common.goal_policy.GoalWindowSource`); None when built without
+        ``dataset_meta`` (a checkpoint loaded for acting)."""
+        return self._source
+
     # ----------------------------------------------------------------------------------------- acting
     def reset(self) -> None:
         """Forget the plan, the decoder state and the re-planning clock (lerobot-eval: each rollout)."""

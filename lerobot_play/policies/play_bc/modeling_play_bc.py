@@ -69,6 +69,13 @@ class PlayBCPolicy(PreTrainedPolicy):
         self._rnn_state: RecurrentState | None = None
         self._previous = PreviousState()
 
+    @property
+    def frame_table(self) -> FrameTable | None:
+        """The training set's columns in RAM, normalized, from which ``forward`` cuts its windows
+        (``frame_table.windows(index, window_min_length, window_max_length)``); None when built without
+        ``dataset_meta`` (a checkpoint loaded for acting)."""
+        return self._table
+
     # ----------------------------------------------------------------------------------------- acting
     def reset(self) -> None:
         """Forget the recurrent state of every env (called by lerobot-eval at each rollout start)."""
