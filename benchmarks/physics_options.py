@@ -10,7 +10,7 @@ actuator targets before every 30 Hz control step. Then, on exactly those states:
 3. each option variant (one ``mjOption`` field changed on a fresh copy of the model), timed the same way,
    with the largest joint-position difference from the baseline after one control step (0 = same physics);
 4. MuJoCo's stage timers off (:mod:`lerobot_play.envs.playroom.engine_timers`, what ``PlayroomPhysics.step``
-   does since session 16), timed on and off in turn on every recorded state so that drift cancels;
+   does), timed on and off in turn on every recorded state so that drift cancels;
 5. MuJoCo's sleeping islands (``mjENBL_SLEEP``, default ``sleep_tolerance``): bodies at rest stop being
    simulated until something touches them. Sleep is a state that builds up over time, so this one is
    timed on a continuous run of operator play with sleep off and on (same seed; the runs diverge once a

@@ -40,15 +40,26 @@ def _is_private(name: str) -> bool:
     return name.startswith("_") and not name.startswith("__")
 
 
-def private_uses(path: Path) -> list[str]:
-    """Private names (``_x``) of other objects that ``path`` imports or reads (``self._x`` is its own)."""
+def _root_name(node: ast.expr) -> str | None:
+    """The name an attribute chain starts from (``torch`` for ``torch.ops.mkldnn._x``), else None."""
+    while isinstance(node, ast.Attribute | ast.Call | ast.Subscript):
+        node = node.func if isinstance(node, ast.Call) else node.value
+    return node.id if isinstance(node, ast.Name) else None
+
+
+def private_uses(path: Path, allowed_roots: tuple[str, ...] = ()) -> list[str]:
+    """Private names (``_x``) of other objects that ``path`` imports or reads (``self._x`` is its own;
+    attribute chains that start from a name in ``allowed_roots`` are not looked at)."""
     found = []
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("lerobot_play"):
             names = node.module.split(".") + [alias.name for alias in node.names]
             found += [f"line {node.lineno}: {name}" for name in names if _is_private(name)]
-        own = isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id == "self"
-        if isinstance(node, ast.Attribute) and _is_private(node.attr) and not own:
+        if not (isinstance(node, ast.Attribute) and _is_private(node.attr)):
+            continue
+        root = _root_name(node.value)
+        own = isinstance(node.value, ast.Name) and node.value.id == "self"
+        if not own and root not in allowed_roots:
             found.append(f"line {node.lineno}: .{node.attr}")
     return found
 
@@ -60,3 +71,13 @@ def test_experiments_use_only_public_names(path):
     assert not private_uses(path), (
         f"{path.relative_to(EXPERIMENTS.parent)} uses private names: {private_uses(path)}"
     )
+
+
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+
+
+@pytest.mark.parametrize("path", sorted(BENCHMARKS.glob("*.py")), ids=lambda p: p.name)
+def test_benchmarks_use_only_public_names_of_the_package(path):
+    """As the experiments; torch's own private helpers (``torch.ops.mkldnn._x``) are not the package's."""
+    uses = private_uses(path, allowed_roots=("torch",))
+    assert not uses, f"{path.relative_to(BENCHMARKS.parent)} uses private names: {uses}"
