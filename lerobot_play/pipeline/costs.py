@@ -10,6 +10,7 @@ done so far.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -29,9 +30,11 @@ RANDOM_FRAMES_PER_S = 1000.0
 MERGE_FRAMES_PER_S = 2300.0
 """``lerobot-edit-dataset --operation.type=merge`` of human + generated play (measured: 111,600 frames in
 23 s, 273,600 in 121 s)."""
-EVAL_STEP_S = 0.0025
-"""One control step of a 2-env eval batch, 2x128 LMP; a batch of B envs costs ``0.5 + 0.25 B`` times that
-(measured: 18 tasks x one 5-env batch of 240 steps, 25-34 s per stage with the start-up)."""
+EVAL_STEP_S = 0.0067
+"""One control step of a 2-env eval batch of the CPU LMP (MLP decoder, acting with the means); a batch of B
+envs costs ``0.5 + 0.25 B`` times that (measured 2026-12-23 on the 2-core Zen 3 EPYC beside another job:
+18 tasks x 20 episodes in 5-env batches, 160-275 s per suite, median 214 s, over 14 evals of LMP and GCBC;
+docs/experiments/2026-12-23-acting-with-the-mean.md)."""
 TRAIN_STEP_S = {
     # (policy, hidden size) -> s per step at batch 64, one torch thread, bf16, without the input skip
     ("play_bc", 64): 0.055,  # scaled from the AVX2 box (0.17) by the 256-unit ratio
@@ -43,7 +46,16 @@ TRAIN_STEP_S = {
     ("lmp", 256): 0.21,  # scaled
     ("lmp", 2048): 7.5,  # scaled
 }
-"""Measured (or, where marked, scaled from the older box's measurements) train step costs."""
+"""Measured (or, where marked, scaled from the older box's measurements) train step costs of recurrent
+decoders."""
+MLP_TRAIN_STEP_S = {
+    # (policy, hidden size) -> s per step at batch 64, one torch thread, float32 (the bf16 fallback)
+    ("lmp", 256): 0.09,  # measured 0.088-0.093 s: 15,000-step runs in 19-24 min beside another job
+}
+"""Train step costs of goal policies with ``decoder_type="mlp"`` (the CPU recipe: 8-16-step windows, batch
+64), measured on 2026-12-23 on the 2-core AMD EPYC Zen 3 (AVX2), where the configs' bf16 falls back to
+float32, two jobs at once: already the float32 cost, so :data:`FLOAT32_FALLBACK_FACTOR` does not apply
+(on a CPU with a bf16 fast path the estimate is this float32 cost, not measured there)."""
 GPU_TRAIN_STEP_S = {
     # ASSUMED, not measured (no GPU lent to this task): cuDNN LSTM, batch 64 x 64 steps, one data-centre GPU
     ("play_bc", 1024): 0.03,
@@ -89,11 +101,9 @@ def _policy_int(overrides: list[str], key: str, default: int) -> int:
     return default if value is None else int(value)
 
 
-def _config_factor(policy: str, config_path: str, overrides: list[str], device: str) -> float:
-    """The step-cost factor of a training stage's config (its ``lerobot-train`` override file, read once,
-    and its overrides): :data:`INPUT_SKIP_FACTOR` when ``input_skip_size`` > 0, times
-    :data:`FLOAT32_FALLBACK_FACTOR` when its ``accelerator.mixed_precision=bf16`` falls back to float32 on
-    this CPU (no bf16 recurrent kernels)."""
+def _train_config(config_path: str) -> tuple[dict, dict]:
+    """The ``policy`` and ``accelerator`` sections of a training stage's ``lerobot-train`` override file
+    (empty where the file or a section is missing or not a JSON object)."""
     try:
         config = json.loads(Path(config_path).read_text())
         if not isinstance(config, dict):
@@ -101,10 +111,29 @@ def _config_factor(policy: str, config_path: str, overrides: list[str], device: 
     except (OSError, ValueError, AttributeError):
         config = {}
     policy_cfg, accelerator = config.get("policy"), config.get("accelerator")
-    if not isinstance(policy_cfg, dict):
-        policy_cfg = {}
-    if not isinstance(accelerator, dict):
-        accelerator = {}
+    return (
+        policy_cfg if isinstance(policy_cfg, dict) else {},
+        accelerator if isinstance(accelerator, dict) else {},
+    )
+
+
+def _decoder_type(config_path: str, overrides: list[str]) -> str:
+    """A goal policy stage's ``decoder_type``: its last ``--policy.decoder_type=`` override, else its config
+    file's, else the policies' default ``"rnn"``."""
+    return _policy_flag(overrides, "decoder_type") or str(
+        _train_config(config_path)[0].get("decoder_type", "rnn")
+    )
+
+
+def _config_factor(
+    policy: str, config_path: str, overrides: list[str], device: str, mlp: bool = False
+) -> float:
+    """The step-cost factor of a training stage's config (its ``lerobot-train`` override file, read once,
+    and its overrides): :data:`INPUT_SKIP_FACTOR` when ``input_skip_size`` > 0, times
+    :data:`FLOAT32_FALLBACK_FACTOR` when its ``accelerator.mixed_precision=bf16`` falls back to float32 on
+    this CPU (no bf16 recurrent kernels) and its cost is a recurrent one (``mlp``: the measured MLP costs
+    are float32 ones already)."""
+    policy_cfg, accelerator = _train_config(config_path)
     try:
         skip = int(policy_cfg.get("input_skip_size", 0))
     except (TypeError, ValueError):
@@ -114,7 +143,7 @@ def _config_factor(policy: str, config_path: str, overrides: list[str], device: 
         accelerator.get("mixed_precision", "no")
     )
     dtype = {"bf16": "bfloat16", "fp16": "float16"}.get(precision)
-    if device != "cpu" or dtype is None:
+    if device != "cpu" or dtype is None or mlp:
         return factor
     from lerobot_play.policies.common.precision import autocast_supported
 
@@ -131,9 +160,12 @@ def _play_bc_threads_factor(cfg: PipelineConfig) -> float:
     return 1.0 / TWO_THREAD_SPEEDUP
 
 
-def train_step_s(policy: str, hidden: int, batch_size: int, device: str = "cpu") -> float:
-    """Per-step cost: the measured size nearest ``hidden`` (log scale), scaled by width^2 and batch size."""
-    table = TRAIN_STEP_S if device == "cpu" else GPU_TRAIN_STEP_S
+def train_step_s(policy: str, hidden: int, batch_size: int, device: str = "cpu", mlp: bool = False) -> float:
+    """Per-step cost: the measured size nearest ``hidden`` (log scale), scaled by width^2 and batch size;
+    ``mlp``: of an MLP decoder (:data:`MLP_TRAIN_STEP_S`, CPU only)."""
+    table = (
+        MLP_TRAIN_STEP_S if mlp and device == "cpu" else TRAIN_STEP_S if device == "cpu" else GPU_TRAIN_STEP_S
+    )
     sizes = [h for p, h in table if p == policy]
     nearest = min(sizes, key=lambda h: abs(math.log(h / hidden)))
     return table[(policy, nearest)] * (hidden / nearest) ** 2 * batch_size / 64
@@ -165,11 +197,14 @@ def estimate_s(group: str, cfg: PipelineConfig, command: list[str]) -> float:
         factor = _config_factor("play_bc", p.config_path, p.overrides, cfg.device)
         return CLI_STARTUP_S + p.steps * step * factor * _play_bc_threads_factor(cfg)
     if group == "train_lmp":
-        default = 2048 if "paper" in cfg.lmp.config_path else 256
-        hidden = _policy_int(cfg.lmp.overrides, "decoder_hidden_size", default)
-        step = train_step_s("lmp", hidden, cfg.lmp.batch_size, cfg.device)
         lmp = cfg.lmp
-        factor = _config_factor("lmp", lmp.config_path, lmp.overrides, cfg.device)
+        default = 2048 if "paper" in lmp.config_path else 256
+        with contextlib.suppress(TypeError, ValueError):
+            default = int(_train_config(lmp.config_path)[0].get("decoder_hidden_size", default))
+        hidden = _policy_int(lmp.overrides, "decoder_hidden_size", default)
+        mlp = _decoder_type(lmp.config_path, lmp.overrides) == "mlp"
+        step = train_step_s("lmp", hidden, lmp.batch_size, cfg.device, mlp)
+        factor = _config_factor("lmp", lmp.config_path, lmp.overrides, cfg.device, mlp)
         return CLI_STARTUP_S + lmp.steps * step * factor  # threads: see TWO_THREAD_SPEEDUP
     if group == "eval":
         from lerobot_play.envs.playroom.tasks import TASK_NAMES

@@ -63,9 +63,21 @@ def test_training_estimates_count_the_float32_fallback(tmp_path, monkeypatch, su
     bf16 = {g: estimate_s(g, cfg, stages[n].command) for g, n in TRAIN_STAGES}
     monkeypatch.setattr(precision, "autocast_supported", lambda device, dtype: supported)
     now = {g: estimate_s(g, cfg, stages[n].command) for g, n in TRAIN_STAGES}
-    for group, policy in (("train_play_bc", "play_bc"), ("train_lmp", "lmp")):
-        factor = 1.0 if supported else FLOAT32_FALLBACK_FACTOR[policy]
-        assert now[group] - CLI_STARTUP_S == pytest.approx((bf16[group] - CLI_STARTUP_S) * factor)
+    # Play-BC's recurrent cost pays the fallback; the CPU LMP's MLP decoder cost is measured in float32
+    factor = 1.0 if supported else FLOAT32_FALLBACK_FACTOR["play_bc"]
+    assert now["train_play_bc"] - CLI_STARTUP_S == pytest.approx(
+        (bf16["train_play_bc"] - CLI_STARTUP_S) * factor
+    )
+    assert now["train_lmp"] == pytest.approx(bf16["train_lmp"])
+    rnn = replace(cfg, lmp=replace(cfg.lmp, overrides=[*cfg.lmp.overrides, "--policy.decoder_type=rnn"]))
+    command = stages["train_lmp_human_seed0"].command
+    monkeypatch.setattr(precision, "autocast_supported", lambda device, dtype: True)
+    rnn_bf16 = estimate_s("train_lmp", rnn, command)
+    monkeypatch.setattr(precision, "autocast_supported", lambda device, dtype: supported)
+    factor = 1.0 if supported else FLOAT32_FALLBACK_FACTOR["lmp"]
+    assert estimate_s("train_lmp", rnn, command) - CLI_STARTUP_S == pytest.approx(
+        (rnn_bf16 - CLI_STARTUP_S) * factor
+    )
     # a float32 config never pays the factor, whatever the machine
     f32 = replace(
         cfg, lmp=replace(cfg.lmp, overrides=[*cfg.lmp.overrides, "--accelerator.mixed_precision=no"])
@@ -106,3 +118,12 @@ def test_play_bc_estimate_counts_a_second_thread(tmp_path, monkeypatch, jobs, th
         # only Play-BC's gain was measured; two jobs of two threads each oversubscribe two cores
         expected = one / TWO_THREAD_SPEEDUP if speedup and group == "train_play_bc" else one
         assert now == pytest.approx(expected)
+
+
+def test_the_cpu_lmp_is_planned_at_its_measured_mlp_step_cost(tmp_path):
+    cfg = _sweep_config(tmp_path, jobs=2)  # configs/train_lmp_cpu.json: decoder_type=mlp, 256 units
+    command = {s.name: s for s in build_stages(cfg, tmp_path)[0]}["train_lmp_human_seed0"].command
+    step = costs.MLP_TRAIN_STEP_S[("lmp", 256)]
+    assert estimate_s("train_lmp", cfg, command) == pytest.approx(CLI_STARTUP_S + cfg.lmp.steps * step)
+    rnn = replace(cfg, lmp=replace(cfg.lmp, overrides=[*cfg.lmp.overrides, "--policy.decoder_type=rnn"]))
+    assert estimate_s("train_lmp", rnn, command) > estimate_s("train_lmp", cfg, command)  # 2x256 LSTM
