@@ -36,6 +36,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "lerobot_play.scripts.env_server",
         "serve the Playroom with LeRobot's lerobot-env-server (remote lerobot-eval clients)",
     ),
+    "episodes": (
+        "lerobot_play.scripts.episodes",
+        "the episodes of a play dataset with given sources, for lerobot-train --dataset.episodes=",
+    ),
     "eval": (
         "lerobot_play.scripts.eval",
         "stock lerobot-eval with the tasks split over N processes (--shards), one eval_info.json",

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from lerobot_play.policies.common.sources import episodes_with_sources
+from lerobot_play.datasets.sources import episodes_with_sources
 
 BIN = Path(sys.executable).parent
 CLI_TIMEOUT_S = 300

@@ -3,9 +3,10 @@
 import pytest
 import torch
 
+from lerobot_play.cli import main
 from lerobot_play.datasets.features import OBS_ENV_STATE, OBS_GOAL, OBS_STATE
+from lerobot_play.datasets.sources import episodes_with_sources
 from lerobot_play.policies.common.goals import last_real_step, select_goal_dims
-from lerobot_play.policies.common.sources import episodes_with_sources
 from lerobot_play.policies.common.state_encoding import (
     ENCODED_DIM,
     ENV_FEATURES,
@@ -139,3 +140,16 @@ def test_episodes_with_sources(goal_dataset_root):
     assert episodes_with_sources(goal_dataset_root, ["random"]) == [2]
     with pytest.raises(ValueError, match="subset of"):
         episodes_with_sources(goal_dataset_root, ["humans"])
+
+
+def test_episodes_command_prints_the_list_lerobot_train_reads(goal_dataset_root, capsys, tmp_path):
+    main(["episodes", f"--root={goal_dataset_root}", "--sources=human,cloned"])
+    assert capsys.readouterr().out.strip() == "[0, 1, 3]"
+    with pytest.raises(SystemExit) as stop:
+        main(["episodes", f"--root={goal_dataset_root}", "--sources=humans"])
+    assert str(stop.value.code).startswith("lerobot-play episodes: sources must be a non-empty subset of")
+    with pytest.raises(SystemExit) as stop:
+        main(["episodes", f"--root={tmp_path}"])
+    assert str(stop.value.code) == (
+        f"lerobot-play episodes: {tmp_path}: no data/*/*.parquet files; expected a local LeRobotDataset v3 root"
+    )

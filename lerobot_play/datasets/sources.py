@@ -1,19 +1,13 @@
 """Select training episodes by where they came from (the per-frame ``source`` column: human/cloned/random).
 
-Stock ``lerobot-train`` selects episodes with ``--dataset.episodes=[...]``; this helper computes that
-list from a local play dataset. From a shell::
-
-    EPISODES=$(python -m lerobot_play.policies.common.sources --root=DATA --sources=human,cloned)
-    lerobot-train --policy.type=lmp --dataset.root=DATA --dataset.episodes="$EPISODES" ...
-
-It prints a JSON list such as ``[0, 1, 4]``, which draccus parses as ``list[int]``. The windows of the
-goal-conditioned policies never leave an episode, so they stay inside the selection.
+Stock ``lerobot-train`` selects episodes with ``--dataset.episodes=[...]``; :func:`episodes_with_sources`
+computes that list from a local play dataset, and ``lerobot-play episodes`` prints it
+(:mod:`lerobot_play.scripts.episodes`). The windows of the goal-conditioned policies never leave an
+episode, so they stay inside the selection.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -63,15 +57,3 @@ def episodes_with_sources(root: str | Path, sources: Iterable[str]) -> list[int]
         if found <= wanted:
             selected.append(int(episode))
     return selected
-
-
-def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description="Print the episodes of a play dataset with given sources.")
-    parser.add_argument("--root", required=True, help="local LeRobotDataset root")
-    parser.add_argument("--sources", required=True, help=f"comma-separated subset of {','.join(SOURCES)}")
-    args = parser.parse_args(argv)
-    print(json.dumps(episodes_with_sources(args.root, args.sources.split(","))))
-
-
-if __name__ == "__main__":
-    main()
