@@ -11,13 +11,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lerobot_play.datasets.features import MAX_EXECUTION_NOISE
+from lerobot_play.envs.playroom.config import DEFAULT_SUITE, SUITE_VERSIONS
 
 CAPACITY_PATTERN = re.compile(r"^([1-9][0-9]*)x([1-9][0-9]*)$")
 """A Play-BC capacity variant ``LAYERSxWIDTH``, e.g. ``2x512``."""
 DEMO_DESCRIPTION = (
     "laptop-size demo of every stage (tiny sizes, not a reproduction): 1.5 min human play, 1x64 Play"
     "-BC 200 steps, 3 min cloned + 3 min random play, 1x64 LMP 200 steps per condition, 18 tasks x 2"
-    " episodes. Expected ~5 min on a 2-core CPU (measured: see docs/pipeline.md)."
+    " episodes on the neutral suite. Expected ~5 min on a 2-core CPU (measured: see docs/pipeline.md)."
 )
 """The ``demo`` config's description (the defaults are the demo)."""
 PACKAGE_ROOT = Path(__file__).resolve().parents[2]
@@ -187,9 +188,12 @@ class PlayGenerationConfig:
 
 @dataclass
 class EvalStageConfig:
-    """Stage 7, stock ``lerobot-eval --env.type=playroom`` on the held-out suite.
+    """Stage 7, stock ``lerobot-eval --env.type=playroom`` on each held-out suite.
 
     Args:
+        suites: the evaluation protocols (``--env.suite``), one eval per LMP and suite: names of the env's
+            shipped held-out suites (``SUITE_VERSIONS`` of :mod:`lerobot_play.envs.playroom.config`:
+            ``neutral``, the arm at home; ``play``, starts captured from held-out play).
         task: ``all`` (the 18 tasks) or a comma-separated list of task names.
         n_episodes: episodes per task (suite instances 0..n-1).
         batch_size: envs per task run together.
@@ -198,6 +202,7 @@ class EvalStageConfig:
         seed: ``lerobot-eval --seed`` (the suite instances are fixed; this seeds the policy's sampling).
     """
 
+    suites: list[str] = field(default_factory=lambda: [DEFAULT_SUITE])
     task: str = "all"
     n_episodes: int = 2
     batch_size: int = 2
@@ -206,6 +211,12 @@ class EvalStageConfig:
     seed: int = 1000
 
     def __post_init__(self) -> None:
+        known = all(suite in SUITE_VERSIONS for suite in self.suites)
+        if not known or not self.suites or len(set(self.suites)) != len(self.suites):
+            raise ValueError(
+                f"eval.suites: expected a non-empty list of distinct names from {list(SUITE_VERSIONS)}, "
+                f"got {self.suites}"
+            )
         _check_positive(
             "eval", n_episodes=self.n_episodes, batch_size=self.batch_size, episode_length=self.episode_length
         )
@@ -231,8 +242,8 @@ class PipelineConfig:
         dry_run: print the plan (stages, commands, time estimates) and exit.
         force: stage names to re-run even when complete (their dependents re-run too).
         only: stage-name globs (e.g. ``["*_20s*"]``): run only the matching stages and the ones they need.
-            The analyses and the report then cover the conditions whose every LMP seed is in the selection
-            (none: no analyses). Empty: every stage.
+            The analyses and the report then cover the conditions whose every LMP seed's eval report on
+            every suite is in the selection (none: no analyses). Empty: every stage.
     """
 
     name: str = "demo"

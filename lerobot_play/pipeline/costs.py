@@ -33,8 +33,9 @@ MERGE_FRAMES_PER_S = 2300.0
 EVAL_STEP_S = 0.0067
 """One control step of a 2-env eval batch of the CPU LMP (MLP decoder, acting with the means); a batch of B
 envs costs ``0.5 + 0.25 B`` times that (measured 2026-12-23 on the 2-core Zen 3 EPYC beside another job:
-18 tasks x 20 episodes in 5-env batches, 160-275 s per suite, median 214 s, over 14 evals of LMP and GCBC;
-docs/experiments/2026-12-23-acting-with-the-mean.md)."""
+18 tasks x 20 episodes in 5-env batches, 160-275 s per suite, median 214 s, over 14 evals of LMP and GCBC
+on the neutral and the play suite; docs/experiments/2026-12-23-acting-with-the-mean.md). Each eval stage
+evaluates one suite, so a model's evals cost this once per suite of ``eval.suites``."""
 TRAIN_STEP_S = {
     # (policy, hidden size) -> s per step at batch 64, one torch thread, bf16, without the input skip
     ("play_bc", 64): 0.055,  # scaled from the AVX2 box (0.17) by the 256-unit ratio

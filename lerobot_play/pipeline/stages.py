@@ -8,7 +8,8 @@ Results folder layout (``OUT`` = ``--output_dir``)::
     OUT/data/random_<hours>h_<sec>s/        lerobot-play random
     OUT/data/merged/<condition>/            LeRobot merge_datasets (human + generated shards)
     OUT/models/lmp/<condition>/seed<k>/     lerobot-train --policy.type=lmp
-    OUT/eval/<condition>/seed<k>/           lerobot-eval (eval_info.json) + eval-report (md, png)
+    OUT/eval/<condition>/seed<k>/           lerobot-eval on the neutral suite (eval_info.json) + eval-report
+    OUT/eval/<condition>/seed<k>_<suite>/   the same on another suite (``--env.suite=<suite>``)
     OUT/analyses/                           coverage, success-vs-hours, capacity / episode length tables
     OUT/report.md
 """
@@ -21,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import overload
 
+from lerobot_play.envs.playroom.config import DEFAULT_SUITE
 from lerobot_play.pipeline.config import PipelineConfig, resolve_config_file
 from lerobot_play.pipeline.executors import merge_command, planned_shard_roots
 from lerobot_play.pipeline.state import fingerprint
@@ -136,6 +138,22 @@ def checkpoint_dir(train_output: Path) -> Path:
     return train_output / "checkpoints" / "last" / "pretrained_model"
 
 
+def eval_dir(out: Path, slug: str, seed: int, suite: str) -> Path:
+    """The eval folder of condition ``slug``, LMP ``seed``, on ``suite``: ``OUT/eval/<slug>/seed<k>`` for the
+    env's default suite (``neutral``), ``OUT/eval/<slug>/seed<k>_<suite>`` for another."""
+    return out / "eval" / slug / (f"seed{seed}" if suite == DEFAULT_SUITE else f"seed{seed}_{suite}")
+
+
+def eval_stage_name(slug: str, seed: int, suite: str) -> str:
+    """The name of the eval stage of condition ``slug``, LMP ``seed``, on ``suite``."""
+    return f"eval_{slug}_seed{seed}_{suite}"
+
+
+def eval_report_stage_name(slug: str, seed: int, suite: str) -> str:
+    """The name of the eval-report stage of condition ``slug``, LMP ``seed``, on ``suite``."""
+    return f"eval_report_{slug}_seed{seed}_{suite}"
+
+
 class _Builder:
     def __init__(self, cfg: PipelineConfig, out: Path):
         self.cfg, self.out = cfg, out
@@ -208,7 +226,6 @@ class _Builder:
 
     def lmp_and_eval(self, cond: Condition) -> None:
         data = self.stages[cond.data_stage].output
-        e = self.cfg.eval
         for seed in self.cfg.lmp.seeds:
             model = self.out / "models" / "lmp" / cond.slug / f"seed{seed}"
             cmd = _train_command(self.cfg.lmp, data, model, seed, [], f"local/{cond.slug}", self.cfg.device)
@@ -218,43 +235,48 @@ class _Builder:
                 )
             )
             train.resume_command = _train_resume(model)
-            eval_dir = self.out / "eval" / cond.slug / f"seed{seed}"
-            cmd = [
-                sys.executable,
-                "-m",
-                "lerobot_play.pipeline.eval_cli",
-                f"--render_episodes={e.render_episodes}",
-                f"--policy.path={checkpoint_dir(model)}",
-                "--env.type=playroom",
-                f"--env.task={e.task}",
-                f"--env.episode_length={e.episode_length}",
-                f"--eval.n_episodes={e.n_episodes}",
-                f"--eval.batch_size={e.batch_size}",
-                "--eval.use_async_envs=false",
-                f"--policy.device={self.cfg.device}",
-                f"--seed={e.seed}",
-                f"--output_dir={eval_dir}",
-            ]
-            self.add(Stage(f"eval_{cond.slug}_seed{seed}", "command", eval_dir, [train.name], cmd, "eval"))
-            report_cmd = [
-                str(BIN / "lerobot-play"),
-                "eval-report",
-                f"--eval_info={eval_dir / 'eval_info.json'}",
-            ]
-            self.add(
-                Stage(
-                    f"eval_report_{cond.slug}_seed{seed}",
-                    "eval_report",
-                    eval_dir / "eval_report.md",
-                    [f"eval_{cond.slug}_seed{seed}"],
-                    report_cmd,
-                    "eval_report",
-                )
+            for suite in self.cfg.eval.suites:
+                self.eval_and_report(cond, seed, suite, train)
+
+    def eval_and_report(self, cond: Condition, seed: int, suite: str, train: Stage) -> None:
+        """The eval of ``train``'s LMP on ``suite`` and its eval report. The default suite's command has no
+        ``--env.suite``: its stage's fingerprint and folder do not depend on the other suites."""
+        e = self.cfg.eval
+        out = eval_dir(self.out, cond.slug, seed, suite)
+        cmd = [
+            sys.executable,
+            "-m",
+            "lerobot_play.pipeline.eval_cli",
+            f"--render_episodes={e.render_episodes}",
+            f"--policy.path={checkpoint_dir(train.output)}",
+            "--env.type=playroom",
+            f"--env.task={e.task}",
+            *([] if suite == DEFAULT_SUITE else [f"--env.suite={suite}"]),
+            f"--env.episode_length={e.episode_length}",
+            f"--eval.n_episodes={e.n_episodes}",
+            f"--eval.batch_size={e.batch_size}",
+            "--eval.use_async_envs=false",
+            f"--policy.device={self.cfg.device}",
+            f"--seed={e.seed}",
+            f"--output_dir={out}",
+        ]
+        name = eval_stage_name(cond.slug, seed, suite)
+        self.add(Stage(name, "command", out, [train.name], cmd, "eval"))
+        report_cmd = [str(BIN / "lerobot-play"), "eval-report", f"--eval_info={out / 'eval_info.json'}"]
+        self.add(
+            Stage(
+                eval_report_stage_name(cond.slug, seed, suite),
+                "eval_report",
+                out / "eval_report.md",
+                [name],
+                report_cmd,
+                "eval_report",
             )
+        )
 
     def select(self, only: list[str]) -> None:
         """Keep the stages matching a glob of ``only`` and the stages they need, and the conditions whose
-        every seed's eval is kept.
+        every seed's eval on every suite is kept.
 
         Raises:
             ValueError: when no stage matches.
@@ -269,9 +291,11 @@ class _Builder:
                     chosen.add(dep)
                     todo.append(dep)
         self.stages = {name: stage for name, stage in self.stages.items() if name in chosen}
-        seeds = self.cfg.lmp.seeds
+        seeds, suites = self.cfg.lmp.seeds, self.cfg.eval.suites
         self.conditions = [
-            c for c in self.conditions if all(f"eval_report_{c.slug}_seed{k}" in chosen for k in seeds)
+            c
+            for c in self.conditions
+            if all(eval_report_stage_name(c.slug, k, suite) in chosen for k in seeds for suite in suites)
         ]
 
     def summaries(self) -> None:

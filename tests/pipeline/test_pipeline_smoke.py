@@ -172,7 +172,8 @@ def test_report_follows_an_edited_eval_json(finished):
     cfg.force = ["analyses"]
     again = run(cfg, say=lambda _line: None)
     assert (
-        again.decisions["analyses"] is Decision.RUN and again.decisions["eval_human_seed0"] is Decision.SKIP
+        again.decisions["analyses"] is Decision.RUN
+        and again.decisions["eval_human_seed0_neutral"] is Decision.SKIP
     )
     row = re.search(r"^\| human \|[^\n]*\| ([0-9.]+) \+- ", (out / "report.md").read_text(), re.M)
     assert float(row.group(1)) == pytest.approx(_mean_from_eval_json(path), abs=0.05)

@@ -90,7 +90,7 @@ def test_changing_play_bc_reruns_cloned_branch_not_random_or_human(tmp_path):
         "coverage",
         "report",
     } <= changed
-    assert "eval_human_cloned_0.05h_30s_seed0" in changed
+    assert "eval_human_cloned_0.05h_30s_seed0_neutral" in changed
 
 
 def test_execution_noise_reaches_the_record_command_and_reruns_everything(tmp_path):
@@ -125,7 +125,8 @@ def test_decisions_skip_resume_rerun(tmp_path):
     changed = replace(cfg, eval=replace(cfg.eval, n_episodes=3))
     decisions = plan_decisions(build_stages(changed, tmp_path)[0], tmp_path, [])
     assert (
-        decisions["eval_human_seed0"] is Decision.RUN and decisions["train_lmp_human_seed0"] is Decision.SKIP
+        decisions["eval_human_seed0_neutral"] is Decision.RUN
+        and decisions["train_lmp_human_seed0"] is Decision.SKIP
     )
     # --force re-runs a stage and everything after it
     decisions = plan_decisions(stages, tmp_path, ["train_play_bc"])

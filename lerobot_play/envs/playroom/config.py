@@ -30,6 +30,8 @@ ENV_TYPE = "playroom"
 GYM_ID = "lerobot_play/Playroom-v0"
 SUITE_MODULE = "lerobot_play.envs.playroom.suite"
 SUITE_CHOICES = ("neutral", "play", "none")
+DEFAULT_SUITE = "neutral"
+"""``--env.suite`` when the flag is not given."""
 OBS_TYPES = ("state", "pixels_agent_pos", "pixels_state")  # mirrors env.OBS_TYPES (no mujoco import here)
 RESET_MODES = ("start", "neutral")
 # The 18 task names in TASKS order (mirrors tasks.TASK_NAMES; a test keeps them equal).
@@ -145,7 +147,7 @@ class PlayroomEnvConfig(EnvConfig):
     obs_type: str = "state"
     render_mode: str = "rgb_array"
     reset_mode: str = "start"
-    suite: str = "neutral"
+    suite: str = DEFAULT_SUITE
     suite_path: str | None = None
     include_goal: bool | None = None
     cameras: tuple[str, ...] = ("side",)
