@@ -1,4 +1,5 @@
-"""``report.md`` of a pipeline run: config, data sizes, seeds, hardware, commands, results, paper numbers.
+"""``report.md`` of a pipeline run: config, data sizes, seeds, hardware, commands, results on each eval
+suite, paper numbers.
 
 The success numbers are read from ``analyses/success.json``, which :mod:`lerobot_play.pipeline.results`
 computed from the eval JSON files of the same run.
@@ -10,10 +11,13 @@ import json
 import os
 import platform
 import shlex
+from collections.abc import Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from lerobot_play.envs.playroom.config import SUITE_VERSIONS
+from lerobot_play.pipeline.results import suite_view
 from lerobot_play.pipeline.state import read_state
 
 if TYPE_CHECKING:
@@ -84,28 +88,55 @@ def _success_tables(success: dict) -> list[str]:
     return lines
 
 
-def _paper_lines(success: dict, coverage: list[dict]) -> list[str]:
-    paper = success["paper"]
-    by_added: dict[str | None, list[dict]] = {}
-    for c in success["conditions"]:
-        if not c["variant"]:
-            by_added.setdefault(c["added"], []).append(c)
-    human = by_added.get(None, [None])[0]
-    ours = f"{human['mean']:.1f} +- {human['std']:.1f} %" if human else "not in this run (`--only`)"
+def _mean_std(c: dict | None) -> str:
+    return f"{c['mean']:.1f} +- {c['std']:.1f} %" if c else "not in this run (`--only`)"
+
+
+def _suites_table(success: dict) -> list[str]:
+    """One row per condition: its 18-task success on each suite (mean +- std over seeds)."""
+    suites = success["suites"]
+    views = [suite_view(success, suite)["conditions"] for suite in suites]
     lines = [
-        "| | paper (32 min human, 10 h cloned, 2x2048 Play-BC, paper-size LMP) | this run |",
-        "|---|---|---|",
-        f"| human only | {paper['human_only']} +- {paper['human_only_std']} % | {ours} |",
+        "| condition | added | hours added | seeds | "
+        + " | ".join(f"`{suite}` suite: 18-task success % (mean +- std)" for suite in suites)
+        + " |",
+        "|---|---|---:|---:|" + "---:|" * len(suites),
     ]
-    for c in by_added.get("cloned", []):
-        lines.append(
-            f"| + cloned ({c['hours']:g} h here) | {paper['human_plus_10h_cloned']} +- "
-            f"{paper['human_plus_10h_cloned_std']} % (+10 h) | {c['mean']:.1f} +- {c['std']:.1f} % |"
-        )
-    for c in by_added.get("random", []):
-        lines.append(
-            f"| + random ({c['hours']:g} h) | lowers success | {c['mean']:.1f} +- {c['std']:.1f} % |"
-        )
+    for row in zip(*views, strict=True):
+        c = row[0]
+        cells = " | ".join(f"{r['mean']:.1f} +- {r['std']:.1f}" for r in row)
+        lines.append(f"| {c['name']} | {c['added'] or '-'} | {c['hours']:g} | {len(c['seeds'])} | {cells} |")
+    return lines
+
+
+def _paper_lines(success: dict, coverage: list[dict]) -> list[str]:
+    """The paper's numbers beside this run's, one column per suite."""
+    paper, suites = success["paper"], success["suites"]
+    views = [suite_view(success, suite)["conditions"] for suite in suites]
+    shipped = [[c for c in view if not c["variant"]] for view in views]
+
+    def row(label: str, theirs: str, picked: Sequence[dict | None]) -> str:
+        return f"| {label} | {theirs} | " + " | ".join(_mean_std(c) for c in picked) + " |"
+
+    def of(added: str | None) -> list[list[dict]]:  # per suite, that added play's conditions by hours
+        return [[c for c in conds if c["added"] == added] for conds in shipped]
+
+    lines = [
+        "| | paper (32 min human, 10 h cloned, 2x2048 Play-BC, paper-size LMP) | "
+        + " | ".join(f"this run, `{suite}` suite" for suite in suites)
+        + " |",
+        "|---|---|" + "---|" * len(suites),
+        row(
+            "human only",
+            f"{paper['human_only']} +- {paper['human_only_std']} %",
+            [conds[0] if conds else None for conds in of(None)],
+        ),
+    ]
+    theirs = f"{paper['human_plus_10h_cloned']} +- {paper['human_plus_10h_cloned_std']} % (+10 h)"
+    for picked in zip(*of("cloned"), strict=True):
+        lines.append(row(f"+ cloned ({picked[0]['hours']:g} h here)", theirs, picked))
+    for picked in zip(*of("random"), strict=True):
+        lines.append(row(f"+ random ({picked[0]['hours']:g} h)", "lowers success", picked))
     lines += ["", "Coverage (paper: human play adds cells 10-16x faster per hour than cloned play):", ""]
     lines += [
         f"- {c['source']}: {c['new_cells']} new cells, {c['new_cells_per_hour']:.0f} per hour"
@@ -153,6 +184,28 @@ def _variant_lines(success: dict, coverage: list[dict]) -> list[str]:
     return lines
 
 
+def _suite_heading(suite: str) -> str:
+    return f"### `{suite}` suite (`--env.suite={suite}`, instances `suite_{SUITE_VERSIONS[suite]}`)"
+
+
+def _suite_sections(success: dict) -> list[str]:
+    """With several suites, every suite's success side by side; then each suite's tables."""
+    lines = _suites_table(success) + [""] if len(success["suites"]) > 1 else []
+    for suite in success["suites"]:
+        lines += [_suite_heading(suite), ""] + _success_tables(suite_view(success, suite)) + [""]
+    return lines[:-1]
+
+
+def _variant_sections(success: dict, coverage: list[dict]) -> list[str]:
+    """The sweep table of each suite (one line when the sweeps are off)."""
+    if not any(c["variant"] for c in success["conditions"]):
+        return _variant_lines(suite_view(success, success["suites"][0]), coverage)
+    lines: list[str] = []
+    for suite in success["suites"]:
+        lines += [_suite_heading(suite), ""] + _variant_lines(suite_view(success, suite), coverage) + [""]
+    return lines[:-1]
+
+
 def write_report(runner: Runner, output: Path) -> None:
     """Write ``report.md`` for the run of ``runner``."""
     from lerobot_play.analysis.coverage import format_table
@@ -177,18 +230,19 @@ def write_report(runner: Runner, output: Path) -> None:
                 lines.append(
                     f"| {stage.name} (`{root}`) | {source} | {s['episodes']} | {s['frames']} | {s['minutes']} |"
                 )
+    suites = ", ".join(f"`{suite}`" for suite in success["suites"])
     lines += [
         "",
         f"LMP seeds: {success['seeds']}. Eval: `{cfg.eval.task}` tasks, {cfg.eval.n_episodes} episodes per "
-        f"task, {cfg.eval.episode_length} steps (held-out suite instances).",
+        f"task, {cfg.eval.episode_length} steps, on the held-out instances of each suite: {suites}.",
         "",
     ]
-    lines += ["## 18-task success (read from the eval JSON files)", ""] + _success_tables(success)
+    lines += ["## 18-task success (read from the eval JSON files)", ""] + _suite_sections(success)
     if success["figure"]:
         lines += ["", f"![success vs hours](analyses/{success['figure']})", ""]
     lines += ["## Paper vs this run", ""] + _paper_lines(success, coverage) + [""]
     lines += ["## Coverage", "", format_table(coverage), "![coverage](analyses/coverage.png)", ""]
-    lines += ["## Capacity / episode length", ""] + _variant_lines(success, coverage) + [""]
+    lines += ["## Capacity / episode length", ""] + _variant_sections(success, coverage) + [""]
     lines += ["## Stages and commands", "", "| stage | seconds | command |", "|---|---:|---|"]
     for stage in runner.stages:
         state = read_state(stage.output) or {}
