@@ -29,4 +29,4 @@ def test_dataset_features_shapes_match_names():
 
 def test_markdown_table_lists_every_dimension():
     table = F.markdown_table()
-    assert table.count("\n") == 1 + F.STATE_DIM + F.ENV_DIM + F.ACTION_DIM
+    assert table.count("\n") == 1 + F.STATE_DIM + F.ENV_DIM + F.BLOCK_ROTATION_DIM + F.ACTION_DIM

@@ -14,6 +14,12 @@ Observation, 19-D, as in the paper:
 - ``observation.environment_state`` (11): block position (3), block Euler angles (3), sliding-door
   position, drawer position, and the three button displacements.
 
+Beside it every written play dataset has ``observation.block_rotation`` (6): the block's orientation as the
+first two columns of its rotation matrix (Zhou et al. 2019), the exact rotation that the block's Euler
+angles name (``state.block_rotation_6d``). The block tumbles to any orientation, so its Euler angles wrap
+and pass through gimbal lock; these six numbers change as smoothly as the block turns. It is derived from
+the 19-D state, so the play policies do not read it (:data:`DERIVED_FEATURES`).
+
 Action, 8-D float32, applied for one 1/30 s control step: a change of the end-effector target position
 (3), a change of its orientation (3, an axis-angle increment in the world frame), and a change of the two
 finger targets (2). Finite actions outside ``ACTION_LOW``/``ACTION_HIGH`` are clipped to the bounds;
@@ -108,6 +114,24 @@ ENV_DIMS: tuple[Dim, ...] = (
     Dim("button_blue", "m", -0.002, 0.017, "blue button displacement"),
 )
 
+# The block's orientation without wraps or gimbal lock, `observation.block_rotation`: R[:, 0] then R[:, 1]
+# of R = Rz(block_yaw) Ry(block_pitch) Rx(block_roll), world from block (`state.block_rotation_6d`).
+BLOCK_ROTATION_DIMS: tuple[Dim, ...] = (
+    Dim(
+        "block_r00",
+        "1",
+        -1.0,
+        1.0,
+        "block rotation R[0, 0] (R = Rz(yaw) Ry(pitch) Rx(roll), world from block): world x of its long "
+        "(local x) axis",
+    ),
+    Dim("block_r10", "1", -1.0, 1.0, "block rotation R[1, 0]: world y of the block's long axis"),
+    Dim("block_r20", "1", -1.0, 1.0, "block rotation R[2, 0]: world z of the block's long axis"),
+    Dim("block_r01", "1", -1.0, 1.0, "block rotation R[0, 1]: world x of the block's local y axis"),
+    Dim("block_r11", "1", -1.0, 1.0, "block rotation R[1, 1]: world y of the block's local y axis"),
+    Dim("block_r21", "1", -1.0, 1.0, "block rotation R[2, 1]: world z of the block's local y axis"),
+)
+
 ACTION_DIMS: tuple[Dim, ...] = (
     Dim("d_ee_x", "m/step", -0.02, 0.02, "change of the end-effector target, world x"),
     Dim("d_ee_y", "m/step", -0.02, 0.02, "change of the end-effector target, world y"),
@@ -122,6 +146,7 @@ ACTION_DIMS: tuple[Dim, ...] = (
 STATE_NAMES: tuple[str, ...] = tuple(d.name for d in STATE_DIMS)
 ENV_NAMES: tuple[str, ...] = tuple(d.name for d in ENV_DIMS)
 ACTION_NAMES: tuple[str, ...] = tuple(d.name for d in ACTION_DIMS)
+BLOCK_ROTATION_NAMES: tuple[str, ...] = tuple(d.name for d in BLOCK_ROTATION_DIMS)
 FULL_STATE_NAMES: tuple[str, ...] = STATE_NAMES + ENV_NAMES
 """The 19-D state (robot 8 + environment 11) that Play-BC reads and goals are expressed in."""
 
@@ -129,6 +154,7 @@ STATE_DIM = len(STATE_DIMS)  # 8
 ENV_DIM = len(ENV_DIMS)  # 11
 FULL_STATE_DIM = STATE_DIM + ENV_DIM  # 19
 ACTION_DIM = len(ACTION_DIMS)  # 8
+BLOCK_ROTATION_DIM = len(BLOCK_ROTATION_DIMS)  # 6
 
 STATE_LOW, STATE_HIGH = _box(STATE_DIMS)
 ENV_LOW, ENV_HIGH = _box(ENV_DIMS)
@@ -141,6 +167,11 @@ action bound (m per step)."""
 OBS_STATE = "observation.state"
 OBS_ENV_STATE = "observation.environment_state"
 OBS_GOAL = "observation.goal"
+OBS_BLOCK_ROTATION = "observation.block_rotation"
+DERIVED_FEATURES: tuple[str, ...] = (OBS_BLOCK_ROTATION,)
+"""Observation features of a play dataset that are functions of the 19-D state: written for the users and
+checkers of a dataset, left out of the play policies' inputs (a dataset written without them trains the same
+policy)."""
 OBS_IMAGES_PREFIX = "observation.images."
 ACTION = "action"
 ENV_KEY_STATE = "agent_pos"
@@ -165,6 +196,12 @@ ATTEMPT_INDEX_KEY = "attempt_index"
 """Per-frame column: the index of the producer's behaviour among those it started in its run (the same for
 every frame of one behaviour); ``NO_ATTEMPT`` for the producers that have no behaviours."""
 NO_ATTEMPT = -1
+BLOCK_ROTATION_FEATURE: dict = {
+    "dtype": "float32",
+    "shape": (BLOCK_ROTATION_DIM,),
+    "names": list(BLOCK_ROTATION_NAMES),
+}
+"""The LeRobotDataset feature :data:`OBS_BLOCK_ROTATION`."""
 PROVENANCE_FEATURES: dict[str, dict] = {
     EPISODE_SEED_KEY: {"dtype": "int64", "shape": (1,), "names": None},
     PRODUCER_KEY: {"dtype": "string", "shape": (1,), "names": None},
@@ -175,7 +212,11 @@ PROVENANCE_FEATURES: dict[str, dict] = {
 
 
 def dataset_features(
-    camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128), *, provenance: bool = False
+    camera_names: tuple[str, ...] = (),
+    image_size: tuple[int, int] = (128, 128),
+    *,
+    provenance: bool = False,
+    block_rotation: bool = False,
 ) -> dict:
     """LeRobotDataset ``features`` for a play dataset (state, environment state, action, source, cameras).
 
@@ -184,6 +225,8 @@ def dataset_features(
         image_size: (height, width) of each camera image.
         provenance: also the :data:`PROVENANCE_FEATURES` columns (what ``datasets.writer`` writes); off
             for bare training datasets built frame by frame.
+        block_rotation: also :data:`OBS_BLOCK_ROTATION` (what ``datasets.writer`` writes); off for bare
+            training datasets, which then have the schema of datasets written before the feature existed.
     """
     features: dict[str, dict] = {
         OBS_STATE: {"dtype": "float32", "shape": (STATE_DIM,), "names": list(STATE_NAMES)},
@@ -191,6 +234,8 @@ def dataset_features(
         ACTION: {"dtype": "float32", "shape": (ACTION_DIM,), "names": list(ACTION_NAMES)},
         SOURCE_KEY: {"dtype": "string", "shape": (1,), "names": None},
     }
+    if block_rotation:
+        features[OBS_BLOCK_ROTATION] = {**BLOCK_ROTATION_FEATURE, "names": list(BLOCK_ROTATION_NAMES)}
     if provenance:
         features.update(PROVENANCE_FEATURES)
     height, width = image_size
@@ -206,7 +251,12 @@ def dataset_features(
 def markdown_table() -> str:
     """Every dimension as a markdown table (used by the README and docs)."""
     rows = ["| key | index | name | unit | range | meaning |", "|---|---|---|---|---|---|"]
-    for key, dims in ((OBS_STATE, STATE_DIMS), (OBS_ENV_STATE, ENV_DIMS), (ACTION, ACTION_DIMS)):
+    for key, dims in (
+        (OBS_STATE, STATE_DIMS),
+        (OBS_ENV_STATE, ENV_DIMS),
+        (OBS_BLOCK_ROTATION, BLOCK_ROTATION_DIMS),
+        (ACTION, ACTION_DIMS),
+    ):
         for i, d in enumerate(dims):
             rows.append(f"| `{key}` | {i} | `{d.name}` | {d.unit} | [{d.low:g}, {d.high:g}] | {d.doc} |")
     return "\n".join(rows)

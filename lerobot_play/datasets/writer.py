@@ -26,6 +26,10 @@ So Ctrl-C or ``kill -9`` at any point leaves ``DIR`` loadable by stock
 On restart the live copy is rebuilt from ``DIR`` (``resume=True``), or the writer refuses to touch an
 existing dataset (``resume=False``). Power loss is not covered (nothing is fsync'ed).
 
+Every frame also gets ``observation.block_rotation``, the block's orientation without wraps or gimbal lock
+(:data:`features.OBS_BLOCK_ROTATION`), computed here from the frame's stored (float32) block Euler angles by
+``state.block_rotation_feature``: every producer passes through :meth:`PlayDatasetWriter.add_frame`.
+
 Per-frame provenance columns (they survive LeRobot's merge tools, unlike sidecar files): ``source``
 (human / cloned / random, from :mod:`features`), ``episode_seed`` (the seed of the scene reset the
 episode started from), ``producer`` (which operator or policy checkpoint made it), ``behaviour`` and
@@ -56,6 +60,7 @@ from lerobot_play.datasets.arrow_columns import arrow_columns
 from lerobot_play.datasets.atomic_dir import recover_interrupted_swap, snapshot_tree, swap_into_place
 from lerobot_play.datasets.owned_paths import acquire_lock, clear_leftover, mark_owned, release_lock
 from lerobot_play.datasets.verify import verify_for_append
+from lerobot_play.envs.playroom.state import block_rotation_feature
 
 if TYPE_CHECKING:
     from lerobot.datasets import LeRobotDataset
@@ -81,9 +86,12 @@ ARROW_COLUMNS = True
 
 
 def play_features(camera_names: tuple[str, ...] = (), image_size: tuple[int, int] = (128, 128)) -> dict:
-    """The full feature dict of a written play dataset: the shared schema with its provenance columns, the
-    ``producer`` feature stamped with the predicate version (:func:`provenance.stamp_features`)."""
-    return P.stamp_features(F.dataset_features(camera_names, image_size, provenance=True))
+    """The full feature dict of a written play dataset: the shared schema with its provenance columns and the
+    block rotation, the ``producer`` feature stamped with the predicate version
+    (:func:`provenance.stamp_features`)."""
+    return P.stamp_features(
+        F.dataset_features(camera_names, image_size, provenance=True, block_rotation=True)
+    )
 
 
 @contextlib.contextmanager
@@ -158,7 +166,8 @@ class PlayDatasetWriter:
 
     Raises:
         FileExistsError: ``root`` exists and ``resume`` is False, or ``root`` is not a dataset.
-        ValueError: bad arguments, or resuming a dataset whose features differ.
+        ValueError: bad arguments, or resuming a dataset whose features differ (one written without
+            ``observation.block_rotation`` included: it is refused, not extended).
         DamagedDatasetError: resuming a dataset with an unreadable file or counts that disagree
             (:mod:`lerobot_play.datasets.verify`; a ``ValueError``).
         RuntimeError: another writer holds ``root``.
@@ -241,7 +250,7 @@ class PlayDatasetWriter:
                 )
             else:
                 verify_for_append(self.root)  # a damaged dataset is refused before anything is written
-                self._refuse_other_versions()  # and one of other predicates / conventions too
+                self._refuse_incompatible()  # and one of other versions, or without a derived feature
                 self._resume_live()
                 meta = self._live_dataset().meta
                 self._published = (meta.total_episodes, meta.total_frames)
@@ -251,11 +260,18 @@ class PlayDatasetWriter:
         self._create_live()
         self._start_run()
 
-    def _refuse_other_versions(self) -> None:
+    def _refuse_incompatible(self) -> None:
         features = json.loads((self.root / "meta" / "info.json").read_text())["features"]
         refusal = P.resume_refusal(self.root, features)
         if refusal is not None:
             raise ValueError(refusal)
+        missing = [key for key in F.DERIVED_FEATURES if key in self.features and key not in features]
+        if missing:  # before the live copy is made: nothing beside root is left behind either
+            raise ValueError(
+                f"cannot resume {self.root}: it has no {', '.join(missing)} feature (written before "
+                "lerobot-play wrote it), so appended episodes could not carry it; nothing was changed. "
+                "Record into a new directory"
+            )
 
     def _start_run(self) -> None:
         self._run.update(first_episode=self._published[0], episodes=0)
@@ -367,9 +383,11 @@ class PlayDatasetWriter:
         behaviour = self.behaviour if behaviour is None else _behaviour(behaviour)
         attempt = np.array([F.NO_ATTEMPT if attempt_index is None else int(attempt_index)], dtype=np.int64)
         if not self._buffered:  # LeRobot's per-frame path (its image writer needs it for cameras)
+            env_state = _vector(environment_state, F.ENV_DIM, "environment_state")
             frame = {
                 F.OBS_STATE: _vector(state, F.STATE_DIM, "state"),
-                F.OBS_ENV_STATE: _vector(environment_state, F.ENV_DIM, "environment_state"),
+                F.OBS_ENV_STATE: env_state,
+                F.OBS_BLOCK_ROTATION: block_rotation_feature(env_state),
                 F.ACTION: _vector(action, F.ACTION_DIM, "action"),
                 F.SOURCE_KEY: episode["source"],
                 EPISODE_SEED_KEY: episode["seed"],
@@ -427,6 +445,7 @@ class PlayDatasetWriter:
                 F.OBS_STATE: rows.block(0, F.STATE_DIM),
                 F.OBS_ENV_STATE: rows.block(F.STATE_DIM, F.ENV_DIM),
                 F.ACTION: rows.block(F.STATE_DIM + F.ENV_DIM, F.ACTION_DIM),
+                F.OBS_BLOCK_ROTATION: rows.block(_ROTATION_START, F.BLOCK_ROTATION_DIM),
                 F.SOURCE_KEY: [episode["source"]] * n,
                 EPISODE_SEED_KEY: [episode["seed"]] * n,
                 PRODUCER_KEY: [self.producer] * n,
@@ -486,16 +505,18 @@ def _deferred_sigint() -> Iterator[None]:
 
 _STATE_SHAPE, _ENV_SHAPE, _ACTION_SHAPE = (F.STATE_DIM,), (F.ENV_DIM,), (F.ACTION_DIM,)
 _ACTION_START = F.STATE_DIM + F.ENV_DIM
+_ROTATION_START = _ACTION_START + F.ACTION_DIM
 _sum = np.add.reduce
 """``ndarray.sum`` without its Python wrapper (the same reduction)."""
 
 
 class _FrameRows:
-    """The float32 frames of one episode (state | environment_state | action per row), in a growing
-    buffer: one row copy and one finiteness check per frame instead of LeRobot's per-frame dict path."""
+    """The float32 frames of one episode (state | environment_state | action | block rotation per row), in
+    a growing buffer: one row copy and one finiteness check per frame instead of LeRobot's per-frame dict
+    path; the block rotation is computed from the row's stored angles."""
 
     _DIMS = (("state", F.STATE_DIM), ("environment_state", F.ENV_DIM), ("action", F.ACTION_DIM))
-    _WIDTH = F.STATE_DIM + F.ENV_DIM + F.ACTION_DIM
+    _WIDTH = _ROTATION_START + F.BLOCK_ROTATION_DIM
 
     def __init__(self, capacity: int = 2048) -> None:
         self._buf = np.empty((capacity, self._WIDTH), dtype=np.float32)
@@ -512,18 +533,19 @@ class _FrameRows:
         ):  # the same float32 casts as np.asarray(value, np.float32)
             row[: F.STATE_DIM] = state
             row[F.STATE_DIM : _ACTION_START] = environment_state
-            row[_ACTION_START:] = action
+            row[_ACTION_START:_ROTATION_START] = action
         else:
             start = 0
             for value, (field, dim) in zip((state, environment_state, action), self._DIMS, strict=True):
                 row[start : start + dim] = _vector(value, dim, field)
                 start += dim
         # float64 sum of float32 values cannot overflow: it is finite iff every entry is
-        if not math.isfinite(_sum(row, dtype=np.float64)):
+        if not math.isfinite(_sum(row[:_ROTATION_START], dtype=np.float64)):
             start = 0
             for field, dim in self._DIMS:
                 _vector(row[start : start + dim], dim, field)  # raises naming the field
                 start += dim
+        row[_ROTATION_START:] = block_rotation_feature(row[F.STATE_DIM : _ACTION_START])
         self.n += 1
 
     def block(self, start: int, dim: int) -> np.ndarray:

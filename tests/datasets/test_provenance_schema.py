@@ -22,7 +22,7 @@ def test_provenance_columns_are_in_the_schema_on_request():
 def test_writer_features_are_the_schema_plus_the_predicate_and_convention_stamps():
     written = play_features(("front",), (64, 64))
     columns = {key: {k: v for k, v in ft.items() if k != "info"} for key, ft in written.items()}
-    assert columns == F.dataset_features(("front",), (64, 64), provenance=True)
+    assert columns == F.dataset_features(("front",), (64, 64), provenance=True, block_rotation=True)
     assert written[F.PRODUCER_KEY]["info"] == {
         PREDICATE_VERSION_KEY: PREDICATE_VERSION,
         OBS_CONVENTION_VERSION_KEY: F.OBS_CONVENTION_VERSION,

@@ -24,6 +24,8 @@ _BLOCK_EULER = slice(STATE_DIM + 3, STATE_DIM + 6)
 _DOOR = STATE_DIM + 6
 _DRAWER = STATE_DIM + 7
 _BUTTONS = slice(STATE_DIM + 8, STATE_DIM + 11)
+_ENV_BLOCK_EULER = slice(3, 6)
+"""The block's Euler angles in the 11-D environment state."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -184,6 +186,30 @@ def _euler_xyz_from_rowmajor(r) -> tuple[float, float, float]:
 block_euler_to_matrix = euler_xyz_to_matrix
 matrix_to_block_euler = matrix_to_euler_xyz
 _block_euler_from_rowmajor = _euler_xyz_from_rowmajor
+
+
+def block_rotation_6d(euler: np.ndarray) -> np.ndarray:
+    """The block's ``observation.block_rotation`` (6,) float64: R[:, 0] then R[:, 1] of
+    ``R = block_euler_to_matrix(euler)`` (world from block), the 6-D rotation representation of Zhou et al.
+    2019. The matrix is exact at every orientation, gimbal lock included, so these six numbers are a
+    continuous function of the block's orientation where its Euler angles wrap or jump."""
+    return np.array(_block_rotation_columns(*(float(a) for a in euler)))
+
+
+def block_rotation_feature(environment_state: np.ndarray) -> np.ndarray:
+    """``observation.block_rotation`` (6,) float32 of an 11-D environment state, as every producer writes it:
+    :func:`block_rotation_6d` of the block's angles rounded to float32 first (as a dataset stores them), so
+    ``block_rotation_feature(ds_environment_state)`` gives a dataset's column back bit for bit."""
+    roll, pitch, yaw = np.asarray(environment_state, dtype=np.float32)[_ENV_BLOCK_EULER].tolist()
+    return np.array(_block_rotation_columns(roll, pitch, yaw), dtype=np.float32)
+
+
+def _block_rotation_columns(roll: float, pitch: float, yaw: float) -> tuple[float, ...]:
+    # the entries of euler_xyz_to_matrix's first two columns, by the same operations (so the same floats)
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return (cy * cp, sy * cp, -sp, cy * sp * sr - sy * cr, sy * sp * sr + cy * cr, cp * sr)
 
 
 def ee_euler_to_matrix(euler: np.ndarray) -> np.ndarray:
