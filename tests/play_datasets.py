@@ -10,6 +10,7 @@ from lerobot_play.datasets.features import (
     ACTION_DIM,
     ENV_DIM,
     FPS,
+    OBS_BLOCK_ROTATION,
     OBS_ENV_STATE,
     OBS_STATE,
     SOURCE_KEY,
@@ -34,9 +35,12 @@ def write_play_dataset(
     ``observation.state[0]`` is the absolute frame index and ``observation.environment_state[0]`` the
     episode index (so tests can see what a window gathered); the other dims and the actions are smooth
     random walks, the actions being a deterministic function of the state so a model can learn them.
-    ``sources`` gives each episode's source (default: all ``"human"``).
+    ``sources`` gives each episode's source (default: all ``"human"``). With ``observation.block_rotation``
+    among the ``features`` it is written as the play writer writes it (from the environment state's angles).
     """
     from lerobot.datasets import LeRobotDataset
+
+    from lerobot_play.envs.playroom.state import block_rotation_feature
 
     rng = np.random.default_rng(seed)
     features = features or dataset_features()
@@ -53,6 +57,8 @@ def write_play_dataset(
             state[0], env[0] = frame, episode
             action = np.tanh(np.sin(3.0 * walk[t, 1 : 1 + ACTION_DIM] + t / 7.0)).astype(np.float32)
             values = {OBS_STATE: state, OBS_ENV_STATE: env, ACTION: action}
+            if OBS_BLOCK_ROTATION in features:
+                values[OBS_BLOCK_ROTATION] = block_rotation_feature(env)
             row = {key: values[key] for key in features if key in values}
             if SOURCE_KEY in features:
                 row[SOURCE_KEY] = source

@@ -15,7 +15,7 @@ from lerobot.configs import FeatureType, NormalizationMode, PreTrainedConfig
 from lerobot.optim import AdamConfig
 
 from lerobot_play.config_checks import config_check
-from lerobot_play.datasets.features import ACTION
+from lerobot_play.datasets.features import ACTION, DERIVED_FEATURES
 from lerobot_play.policies.common.goals import STATE_KEYS
 
 
@@ -91,11 +91,17 @@ class PlayPolicyConfig(PreTrainedConfig):
 
     @config_check
     def validate_features(self) -> None:
-        """Check that the robot state, the environment state and the action are among the features.
+        """Check that the robot state, the environment state and the action are among the features, and
+        drop the dataset's :data:`~lerobot_play.datasets.features.DERIVED_FEATURES` (functions of the 19-D
+        state, e.g. ``observation.block_rotation``) from the inputs: the networks read the two state inputs
+        only, so the processors, the saved config and ``lerobot-eval``'s checkpoint check leave them out too,
+        and a policy trained on a dataset written without them has the same inputs.
 
         Raises:
             ValueError: naming the missing or mistyped feature.
         """
+        for key in DERIVED_FEATURES:
+            (self.input_features or {}).pop(key, None)
         expected = dict(zip(self.state_keys, (FeatureType.STATE, FeatureType.ENV), strict=True))
         for key, ftype in expected.items():
             feature = self.input_features.get(key)
