@@ -19,6 +19,7 @@ from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import config as cfg_module
 from lerobot_play.envs.playroom.config import PlayroomEnvConfig, parse_tasks
 from lerobot_play.envs.playroom.env import PlayroomEnv
+from lerobot_play.envs.playroom.state import block_rotation_feature
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
 
 
@@ -40,6 +41,10 @@ def test_stock_make_env_builds_the_18_task_suite():
     assert vec.call("_max_episode_steps") == (240,)
     obs, info = vec.reset(seed=0)
     assert obs[F.OBS_ENV_STATE].shape == (1, F.ENV_DIM)
+    assert obs[F.OBS_BLOCK_ROTATION].shape == (1, F.BLOCK_ROTATION_DIM)  # as the play datasets store it
+    np.testing.assert_array_equal(
+        obs[F.OBS_BLOCK_ROTATION][0], block_rotation_feature(obs[F.OBS_ENV_STATE][0])
+    )
     _, _, _, _, info = vec.step(np.zeros((1, 8), np.float32))
     assert info["is_success"].shape == (1,)
     assert vec.descriptor.robot_type == "playroom" and vec.descriptor.control_mode == "delta"
@@ -57,6 +62,7 @@ def test_the_integration_describes_the_env_without_building_it():
         F.ACTION: (F.ACTION_DIM,),
         F.OBS_STATE: (F.STATE_DIM,),
         F.OBS_ENV_STATE: (F.ENV_DIM,),
+        F.OBS_BLOCK_ROTATION: (F.BLOCK_ROTATION_DIM,),
         F.OBS_GOAL: (F.FULL_STATE_DIM,),
         F.OBS_IMAGES_PREFIX + "side": (128, 128, 3),
     }

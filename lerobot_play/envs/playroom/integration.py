@@ -14,6 +14,9 @@ named by version or path and loaded there (once per process).
 
 State observations (no camera) also carry ``observation.images.overview``, a top-down map drawn from the
 state (:mod:`.overview`): LeRobot takes ``lerobot-eval``'s video frames from the first RGB observation.
+Observations with the environment state also carry ``observation.block_rotation``, computed from it as the
+play datasets store it (``state.block_rotation_feature``), so a stock policy trained on play data (which
+takes every ``observation.*`` feature of the dataset as an input) finds each of its inputs in the sim.
 Importing this module does not import mujoco.
 """
 
@@ -29,6 +32,7 @@ from lerobot.sim.integrations import utils as lerobot_sim_utils
 from lerobot.utils.constants import ACTION, OBS_ENV_STATE, OBS_IMAGES, OBS_STATE
 
 from lerobot_play.datasets import features as F
+from lerobot_play.envs.playroom.state import block_rotation_feature
 
 __all__ = ["canonical_observation", "env_fns", "install", "sim_settings"]
 
@@ -94,10 +98,13 @@ def env_fns(
 
 
 def canonical_observation(obs: dict[str, Any]) -> dict[str, np.ndarray]:
-    """LeRobot's keys for a Playroom observation; a state observation (no camera) gets the overview map."""
+    """LeRobot's keys for a Playroom observation; one with the environment state gets the block rotation, a
+    state observation (no camera) the overview map."""
     from lerobot_play.envs.playroom import overview
 
     out = lerobot_sim_utils.canonical_observation(obs)
+    if OBS_ENV_STATE in out:
+        out[F.OBS_BLOCK_ROTATION] = block_rotation_feature(out[OBS_ENV_STATE])
     if F.ENV_KEY_PIXELS not in obs and OBS_ENV_STATE in out:
         state = np.concatenate([out[OBS_STATE], out[OBS_ENV_STATE]])
         out[OVERVIEW_KEY] = overview.draw(state, out.get(F.OBS_GOAL))
@@ -111,6 +118,7 @@ def sim_settings(suite: str, env_kwargs: dict[str, Any] | None = None, **_: Any)
     features: dict[str, tuple[int, ...]] = {ACTION: (F.ACTION_DIM,), OBS_STATE: (F.STATE_DIM,)}
     if obs_type != "pixels_agent_pos":
         features[OBS_ENV_STATE] = (F.ENV_DIM,)
+        features[F.OBS_BLOCK_ROTATION] = (F.BLOCK_ROTATION_DIM,)
     if kwargs.get("include_goal") or suite.startswith("chain_"):
         features[F.OBS_GOAL] = (F.FULL_STATE_DIM,)
     if obs_type.startswith("pixels"):
