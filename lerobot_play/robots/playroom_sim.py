@@ -2,9 +2,10 @@
 
 Stock recording flattens every scalar feature into one ``observation.state`` vector, so a
 ``lerobot-record`` dataset of this robot has ``observation.state`` = the full 19-D state in the order of
-``features.FULL_STATE_NAMES`` (8 robot dims then the 11 environment dims) and no
-``observation.environment_state``; ``action`` is the same 8-D delta action. ``docs/play_data.md`` gives
-the mapping to the play-dataset layout.
+``features.FULL_STATE_NAMES`` (8 robot dims then the 11 environment dims) followed by the 6 dims of the
+block rotation (``features.BLOCK_ROTATION_NAMES``, the play layout's ``observation.block_rotation``,
+computed as the play writer does), and no ``observation.environment_state``; ``action`` is the same 8-D
+delta action. ``docs/play_data.md`` gives the mapping to the play-dataset layout.
 
 A connected sim publishes itself under ``config.sim_id`` so that the ``play_operator`` teleoperator (which
 the Teleoperator API gives no observation) can read the scene it acts on.
@@ -23,6 +24,7 @@ from lerobot.robots.robot import Robot
 
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.stuck_scene import StuckWatch
+from lerobot_play.envs.playroom.state import block_rotation_feature
 from lerobot_play.robots.config_playroom_sim import PlayroomSimConfig
 
 if TYPE_CHECKING:
@@ -32,6 +34,8 @@ if TYPE_CHECKING:
 logger = logging.getLogger(__name__)
 
 _LIVE_SIMS: dict[str, PlayroomSim] = {}
+OBSERVATION_NAMES: tuple[str, ...] = F.FULL_STATE_NAMES + F.BLOCK_ROTATION_NAMES
+"""The scalar observations, in the order stock recording stores them in ``observation.state``."""
 
 
 def live_sim(sim_id: str) -> PlayroomSim:
@@ -50,12 +54,16 @@ def live_sim(sim_id: str) -> PlayroomSim:
 
 
 class PlayroomSim(Robot):
-    """Simulated Playroom arm + scene. Observation: the 19 state scalars (+ images); action: 8 deltas."""
+    """Simulated Playroom arm + scene. Observation: the 19 state scalars and the 6 of the block rotation
+    (+ images); action: 8 deltas."""
 
     config_class = PlayroomSimConfig
     name = "playroom_sim"
 
     def __init__(self, config: PlayroomSimConfig):
+        from lerobot_play.robots import record_provenance
+
+        record_provenance.refuse_other_observations(OBSERVATION_NAMES)  # before lerobot-record's own check
         super().__init__(config)
         self.config = config
         self.cameras: dict = {}  # lerobot-record reads len(robot.cameras); rendered images need no camera objects
@@ -70,7 +78,7 @@ class PlayroomSim(Robot):
     # ------------------------------------------------------------------ features
     @property
     def observation_features(self) -> dict[str, Any]:
-        feats: dict[str, Any] = dict.fromkeys(F.FULL_STATE_NAMES, float)
+        feats: dict[str, Any] = dict.fromkeys(OBSERVATION_NAMES, float)
         size = (self.config.image_size, self.config.image_size, 3)
         feats.update(dict.fromkeys(self.config.render_cameras, size))
         return feats
@@ -132,8 +140,8 @@ class PlayroomSim(Robot):
 
     def get_observation(self) -> dict[str, Any]:
         agent_pos, env_state = self.state
-        values = np.concatenate([agent_pos, env_state]).tolist()
-        obs: dict[str, Any] = dict(zip(F.FULL_STATE_NAMES, values, strict=True))
+        values = np.concatenate([agent_pos, env_state, block_rotation_feature(env_state)]).tolist()
+        obs: dict[str, Any] = dict(zip(OBSERVATION_NAMES, values, strict=True))
         for cam in self.config.render_cameras:
             obs[cam] = self._latest_obs()[F.ENV_KEY_PIXELS][cam]
         return obs

@@ -12,6 +12,9 @@ root; a robot used outside ``lerobot-record`` finds none and stamps nothing), an
   the file at once), the same keys the play writer puts in ``features.producer.info``;
 - on ``--resume=true``, refuses a dataset stamped with other versions, in one line, before the sim starts
   or anything is written (:func:`lerobot_play.datasets.provenance.resume_refusal`);
+- on ``--resume=true``, refuses a dataset whose ``observation.state`` has other names than the robot's
+  observation (one recorded before the robot recorded the block rotation), in one line, when the robot is
+  made: before LeRobot's own feature check prints both feature dicts (:func:`refuse_other_observations`);
 - appends this run to ``meta/provenance.json``: the command line, the lerobot-play version and commit,
   the MuJoCo version, the numerics mode, the versions, the robot's scene seed and the teleoperator's
   type and seed, and its first episode; ``disconnect`` fills in its episode count (a run killed before
@@ -24,6 +27,7 @@ scene resets, from ``robot.seed`` in sequence, need not fall on episode boundari
 
 from __future__ import annotations
 
+import json
 import logging
 import sys
 from pathlib import Path
@@ -39,15 +43,59 @@ _RECORD_MODULE = "lerobot.scripts.lerobot_record"
 _STAMPED_FEATURE = "observation.state"
 
 
-def _find_record_call() -> tuple[Any, Any] | None:
-    """``(dataset, cfg)`` of the stock ``lerobot-record`` ``record()`` call up the stack, or None."""
+def _record_locals() -> dict[str, Any] | None:
+    """The locals of the stock ``lerobot-record`` ``record()`` call up the stack, or None."""
     frame: FrameType | None = sys._getframe(1)
     while frame is not None:
         if frame.f_code.co_name == "record" and frame.f_globals.get("__name__") == _RECORD_MODULE:
-            dataset, cfg = frame.f_locals.get("dataset"), frame.f_locals.get("cfg")
-            return (dataset, cfg) if dataset is not None else None
+            return frame.f_locals
         frame = frame.f_back
     return None
+
+
+def _find_record_call() -> tuple[Any, Any] | None:
+    """``(dataset, cfg)`` of the stock ``lerobot-record`` ``record()`` call up the stack, or None."""
+    found = _record_locals()
+    if found is None or found.get("dataset") is None:
+        return None
+    return found["dataset"], found.get("cfg")
+
+
+@config_check
+def refuse_other_observations(names: tuple[str, ...]) -> None:
+    """Under ``lerobot-record --resume=true``, refuse a dataset whose ``observation.state`` names differ
+    from ``names`` (the robot's scalar observations, in order); nothing else is checked here.
+
+    Raises:
+        ValueError: (``SystemExit`` with one line under the stock CLIs) naming the dataset, what its
+            ``observation.state`` holds and what the robot records.
+    """
+    found = _record_locals()
+    cfg = None if found is None else found.get("cfg")
+    if cfg is None or not getattr(cfg, "resume", False):
+        return
+    from lerobot.utils.constants import HF_LEROBOT_HOME
+
+    from lerobot_play.datasets.features import BLOCK_ROTATION_NAMES, FULL_STATE_NAMES
+
+    root = Path(cfg.dataset.root) if cfg.dataset.root else HF_LEROBOT_HOME / cfg.dataset.repo_id
+    try:
+        stored = json.loads((root / "meta" / "info.json").read_text())["features"][_STAMPED_FEATURE]["names"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return  # no such dataset, or not this robot's: LeRobot's resume says what is wrong
+    if list(stored) == list(names):
+        return
+    if list(stored) == list(FULL_STATE_NAMES):
+        why = (
+            f"its {_STAMPED_FEATURE} has the {len(stored)} dims of the 19-D state only (recorded before "
+            f"playroom_sim recorded the block rotation, {BLOCK_ROTATION_NAMES[0]} ... {BLOCK_ROTATION_NAMES[-1]})"
+        )
+    else:
+        why = f"its {_STAMPED_FEATURE} names {list(stored)} differ from playroom_sim's"
+    raise ValueError(
+        f"cannot resume {root}: {why}; playroom_sim records the {len(names)} dims {names[0]} ... "
+        f"{names[-1]}; nothing was changed. Record into a new --dataset.root"
+    )
 
 
 @config_check

@@ -1,6 +1,6 @@
 """Recorded, cloned and random play share one schema (stock ``merge`` needs identical features), with the
 ``behaviour`` / ``attempt_index`` columns: the operator's behaviours in recorded play, the producer kind and
--1 in cloned and random play."""
+-1 in cloned and random play; each writes ``observation.block_rotation`` from its environment state."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import numpy as np
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.cloned_play import CloneConfig, PolicyRef, generate_cloned_play
 from lerobot_play.datasets.random_play import RandomPlayConfig, generate_random_play
+from lerobot_play.envs.playroom.state import block_rotation_feature
 from lerobot_play.envs.playroom.tasks import TASK_NAMES
 from lerobot_play.rollout.columns import read_columns
 
@@ -51,6 +52,9 @@ def test_record_clone_and_random_play_merge_with_their_behaviour_columns(tmp_pat
         assert features_equal_for_merge(metas["human"].features, meta.features), kind
         assert meta.features[F.BEHAVIOUR_KEY]["dtype"] == "string"
         assert meta.features[F.ATTEMPT_INDEX_KEY]["dtype"] == "int64"
+        cols = read_columns(roots[kind], (F.OBS_ENV_STATE, F.OBS_BLOCK_ROTATION))  # every producer writes it
+        rotations = np.stack([block_rotation_feature(e) for e in cols[F.OBS_ENV_STATE]])
+        np.testing.assert_array_equal(cols[F.OBS_BLOCK_ROTATION], rotations)
 
     keys = (F.SOURCE_KEY, F.BEHAVIOUR_KEY, F.ATTEMPT_INDEX_KEY)
     human = read_columns(human_root, keys)

@@ -12,6 +12,7 @@ import pytest
 
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.labeling import load_play_arrays
+from lerobot_play.envs.playroom.state import block_rotation_feature
 from lerobot_play.operators.play_operator import PRODUCER
 from lerobot_play.scripts import record
 from lerobot_play.teleoperators import keyboard_mapping as km
@@ -103,7 +104,11 @@ def test_stock_lerobot_record_with_sim_robot_and_play_operator(tmp_path):
 
     ds = LeRobotDataset("local/rec", root=root, video_backend="pyav")
     assert ds.num_episodes == 1 and len(ds) >= 20  # real time: ~60 frames, fewer on a loaded machine
-    assert ds.features[F.OBS_STATE]["names"] == list(F.FULL_STATE_NAMES)  # 19 scalars: robot 8 + env 11
+    names = ds.features[F.OBS_STATE]["names"]  # 19 scalars (robot 8 + env 11), then the block rotation's 6
+    assert names == list(F.FULL_STATE_NAMES + F.BLOCK_ROTATION_NAMES)
+    states = np.asarray(ds.hf_dataset.data.table.column(F.OBS_STATE).to_pylist(), dtype=np.float32)
+    rotations = np.stack([block_rotation_feature(s[F.STATE_DIM : F.FULL_STATE_DIM]) for s in states])
+    np.testing.assert_array_equal(states[:, F.FULL_STATE_DIM :], rotations)  # as the play writer writes it
     assert ds.features[F.ACTION]["names"] == list(F.ACTION_NAMES)
     actions = ds.hf_dataset.data.table.column(F.ACTION).to_pylist()
     assert np.abs(np.asarray(actions)).sum() > 0  # the operator moved the arm

@@ -16,7 +16,12 @@ import mujoco
 import pytest
 
 import lerobot_play
-from lerobot_play.datasets.features import OBS_CONVENTION_VERSION, OBS_STATE
+from lerobot_play.datasets.features import (
+    BLOCK_ROTATION_NAMES,
+    FULL_STATE_NAMES,
+    OBS_CONVENTION_VERSION,
+    OBS_STATE,
+)
 from lerobot_play.datasets.provenance import OBS_CONVENTION_VERSION_KEY, PREDICATE_VERSION_KEY, RUNS_FILE
 from lerobot_play.envs.playroom.tasks import PREDICATE_VERSION
 from lerobot_play.operators.play_operator import PRODUCER
@@ -117,4 +122,26 @@ def test_stock_resume_of_an_obs_v1_recording_is_refused_in_one_line(stock_record
         "meta/provenance.json where it has one) or use the lerobot-play version that recorded it"
     )
     assert "Traceback" not in out.stderr
+    assert _digest(root) == before
+
+
+def test_stock_resume_of_a_recording_without_the_block_rotation_is_refused_in_one_line(
+    stock_recording, tmp_path
+):
+    root = tmp_path / "rec"
+    shutil.copytree(stock_recording, root)
+    info = _info(root)
+    state = info["features"][OBS_STATE]
+    assert state["names"] == list(FULL_STATE_NAMES + BLOCK_ROTATION_NAMES)
+    state["names"], state["shape"] = list(FULL_STATE_NAMES), [len(FULL_STATE_NAMES)]  # as recorded before it
+    (root / "meta" / "info.json").write_text(json.dumps(info, indent=4))
+    before = _digest(root)
+    out = _record(root, resume=True)
+    assert out.returncode == 1
+    assert out.stderr.strip().splitlines()[-1] == (
+        f"error: cannot resume {root}: its observation.state has the 19 dims of the 19-D state only (recorded "
+        "before playroom_sim recorded the block rotation, block_r00 ... block_r21); playroom_sim records the 25 "
+        "dims ee_x ... block_r21; nothing was changed. Record into a new --dataset.root"
+    )
+    assert "Traceback" not in out.stderr and "compatibility check" not in out.stderr  # before LeRobot's own
     assert _digest(root) == before
