@@ -8,6 +8,8 @@ import json
 
 from stock_cli import BIN, run_cli
 
+from lerobot_play.datasets import features as F
+
 STATE_DIMS = {str(i) for i in range(8)}
 LINT_FALSE_POSITIVE_ERRORS = {("DEAD_JOINT", dim) for dim in STATE_DIMS} | {
     (check, finger) for check in ("DISCONTINUITY", "JITTER") for finger in ("6", "7")
@@ -22,9 +24,31 @@ flags a DISCONTINUITY by the step's share of the episode's own range, so a wrist
 whole episode (a range of a few mrad) can draw one for a 3 mrad step: that is the fingers' false positive."""
 
 
+def _doctor(root) -> dict:
+    out = run_cli([str(BIN / "lerobot-doctor"), "check", str(root), "--json"])
+    return json.loads(out.stdout[out.stdout.index("{") :])
+
+
 def test_lerobot_doctor_finds_no_failure(recorded_play, tmp_path):
-    out = run_cli([str(BIN / "lerobot-doctor"), "check", str(recorded_play), "--json"])
-    report = json.loads(out.stdout[out.stdout.index("{") :])
+    report = _doctor(recorded_play)
+    assert report["total_episodes"] >= 3
+    assert {check["severity"] for check in report["checks"]} <= {"PASS", "WARN"}
+    rotation = [
+        m["message"]
+        for check in report["checks"]
+        for m in check["messages"]
+        if F.OBS_BLOCK_ROTATION in m["message"]
+    ]  # a tilted block is rare in play, as its Euler angles' extremes are (docs/lerobot.md)
+    assert all("extreme outlier" in message for message in rotation), rotation
+
+
+def test_lerobot_doctor_takes_a_dataset_written_without_the_block_rotation(recorded_play, tmp_path):
+    from lerobot.datasets import LeRobotDataset
+    from lerobot.datasets.dataset_tools import remove_feature
+
+    old = tmp_path / "old"
+    remove_feature(LeRobotDataset("local/play", root=recorded_play), F.OBS_BLOCK_ROTATION, output_dir=old)
+    report = _doctor(old)
     assert report["total_episodes"] >= 3
     assert {check["severity"] for check in report["checks"]} <= {"PASS", "WARN"}
 

@@ -65,5 +65,12 @@ def test_delete_split_and_merge_round_trip(recorded_play, tmp_path):
     )
     merged = _load(tmp_path / "merged", "local/merged")
     assert merged.num_episodes == len(lengths) and merged.num_frames == sum(lengths)
-    for key in (F.OBS_STATE, F.OBS_ENV_STATE, F.ACTION, F.SOURCE_KEY, F.EPISODE_SEED_KEY):
+    for key in (
+        F.OBS_STATE,
+        F.OBS_ENV_STATE,
+        F.OBS_BLOCK_ROTATION,
+        F.ACTION,
+        F.SOURCE_KEY,
+        F.EPISODE_SEED_KEY,
+    ):
         np.testing.assert_array_equal(_column(merged, key), _column(source, key), err_msg=key)
