@@ -36,6 +36,7 @@ import numpy as np
 from lerobot_play.datasets import features as F
 from lerobot_play.datasets.human_play import make_play_env, record_play
 from lerobot_play.datasets.writer import PlayDatasetWriter, play_features, sealed_save
+from lerobot_play.envs.playroom.state import block_rotation_feature
 
 SYNTHETIC_FRAMES = 1800  # one 60 s episode
 
@@ -109,6 +110,7 @@ def _fill(ds_or_writer, rng: np.random.Generator, writer_api: bool) -> None:
                     F.OBS_STATE: s.astype(np.float32),
                     F.OBS_ENV_STATE: e.astype(np.float32),
                     F.ACTION: a.astype(np.float32),
+                    F.OBS_BLOCK_ROTATION: block_rotation_feature(e),
                     F.SOURCE_KEY: "human",
                     F.EPISODE_SEED_KEY: np.array([0]),
                     F.PRODUCER_KEY: "bench",
