@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# resume session 4's Play-BC + skip (2,500 steps) to 5,000 steps with stock lerobot-train --resume, then 1 h cloned + stats
+# resume the Play-BC + skip run (2,500 steps) to 5,000 steps with stock lerobot-train --resume, then 1 h cloned + stats
 set -euo pipefail
 cd /work/cpurun
 OUT=/work/cpurun/outputs/sd

@@ -1,6 +1,6 @@
 #!/bin/bash
 # Play-BC (cpu config, 2,500 steps, batch 64) on operator-v5 seed-0 human play (portable numerics), 1 h cloned vs 1 h random.
-# As run in session 9; HUMAN = /work/runs/s9/rec_v5r_s0 (`lerobot-play --numerics=portable record --minutes=32 --seed=0`).
+# As run at commit 6b5639e; HUMAN = /work/runs/s9/rec_v5r_s0 (`lerobot-play --numerics=portable record --minutes=32 --seed=0`).
 set -x
 cd /work/main
 D=/work/runs/s9/pbc

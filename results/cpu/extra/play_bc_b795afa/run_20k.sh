@@ -1,5 +1,5 @@
 #!/bin/bash
-# Resume the session-9 v5 Play-BC (10,000 steps) to the CPU config's full 20,000 steps (stock --resume).
+# Resume the v5 Play-BC of play_bc_6b5639e (10,000 steps) to the CPU config's full 20,000 steps (stock --resume).
 set -x
 cd /work/main
 D=/work/runs/s9/pbc

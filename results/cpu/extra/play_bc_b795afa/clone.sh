@@ -1,7 +1,7 @@
 #!/bin/bash
-# 1 h of cloned play from the 15,000 and 20,000-step checkpoints with the session-9 code (clip-only IK, for
+# 1 h of cloned play from the 15,000 and 20,000-step checkpoints with the code of 6b5639e (clip-only IK, for
 # comparison with the 2,500-10,000 rows), then 10,000 / 20,000 and random actions with the shipped code.
-# /work/runs/s10/wt: `git worktree add --detach /work/runs/s10/wt fb02f63` (the code before session 10, clip-only IK).
+# /work/runs/s10/wt: `git worktree add --detach /work/runs/s10/wt fb02f63` (clip-only IK).
 set -x
 cd /work/main
 D=/work/runs/s9/pbc
