@@ -51,7 +51,7 @@ TRAIN_STEP_S = {
 decoders."""
 MLP_TRAIN_STEP_S = {
     # (policy, hidden size) -> s per step at batch 64, one torch thread, float32 (the bf16 fallback)
-    ("lmp", 256): 0.07,  # measured 0.066-0.075 s beside one other job (30,000 steps in 33 min), 0.09 beside 2-4
+    ("lmp", 256): 0.07,  # measured 0.066-0.075 s beside one other job (0.09 beside 2-4)
 }
 """Train step costs of goal policies with ``decoder_type="mlp"`` (the CPU recipe: 8-16-step windows, batch
 64), measured on 2026-12-23 on the 2-core AMD EPYC Zen 3 (AVX2), where the configs' bf16 falls back to
