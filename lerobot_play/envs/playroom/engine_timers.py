@@ -43,39 +43,49 @@ def _callback_slot() -> ctypes.c_void_p | None:
 class _TimersOff:
     """The context manager behind :func:`engine_timers_off` (one shared switch, reference-counted).
 
-    Entered and left around every control step, so written for speed: bound lock methods, no nested
-    ``with`` (about 1.0 against 1.4 us a block on a Zen 3 core).
+    Entered and left around every control step, so written for speed: :meth:`enter` and :meth:`exit` for
+    callers that skip the ``with`` statement, bound lock methods, and the slot read and written as one
+    machine word through a memoryview (half the cost of ctypes' ``.value``).
     """
 
     def __init__(self, slot: ctypes.c_void_p | None) -> None:
         self._slot = slot
+        self._word = None if slot is None else memoryview(slot).cast("B").cast("P")  # the pointer; NULL = 0
         lock = threading.Lock()
         self._acquire, self._release = lock.acquire, lock.release
         self._depth = 0
-        self._saved: int | None = None
+        self._saved = 0
 
-    def __enter__(self) -> None:
-        slot = self._slot
-        if slot is None:
+    def enter(self) -> None:
+        """Clear the callback (the outermost block saves it)."""
+        word = self._word
+        if word is None:
             return
         self._acquire()
         if self._depth == 0:
-            self._saved = slot.value
-            slot.value = None
+            self._saved = word[0]
+            word[0] = 0
         self._depth += 1
         self._release()
 
-    def __exit__(self, exc_type, exc, tb) -> None:
-        slot = self._slot
-        if slot is None:
+    def exit(self) -> None:
+        """Leave a block; the last one out puts the saved callback back."""
+        word = self._word
+        if word is None:
             return
         self._acquire()
         self._depth -= 1
         if self._depth == 0:
-            if slot.value is None:  # a callback set inside the block (set_mjcb_time) stays
-                slot.value = self._saved
-            self._saved = None
+            if word[0] == 0:  # a callback set inside the block (set_mjcb_time) stays
+                word[0] = self._saved
+            self._saved = 0
         self._release()
+
+    def __enter__(self) -> None:
+        self.enter()
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        self.exit()
 
 
 _SWITCH = _TimersOff(_callback_slot())
