@@ -71,6 +71,7 @@ FREE_PLAY_DESCRIPTION = "free play"
 _RESET_OPTIONS = ("instance", "arm")
 _ACTION_SHAPE = (F.ACTION_DIM,)
 _FLOAT32 = np.dtype(np.float32)
+_KEY_STATE, _KEY_ENV_STATE = F.ENV_KEY_STATE, F.ENV_KEY_ENV_STATE
 
 
 class PlayroomEnv(gym.Env):
@@ -297,10 +298,9 @@ class PlayroomEnv(gym.Env):
             if a.shape != _ACTION_SHAPE:
                 raise ValueError(f"action: expected shape ({F.ACTION_DIM},), got {a.shape}")
         self.controller.apply(a)  # raises ValueError on NaN/inf
-        self.physics.step()
+        agent, env, reason = self.physics.step_and_observe()
         self._elapsed += 1
-        obs = self._observe()
-        reason = self.physics.instability()
+        obs = self._observation(agent, env)
         task = self._episode_task
         success = False
         if task is not None and not reason:
@@ -316,21 +316,25 @@ class PlayroomEnv(gym.Env):
         return obs, float(success), terminated, truncated, self._info(success, reason)
 
     def _observe(self) -> dict:
-        agent, env = self.physics.observation_lists()
+        return self._observation(*self.physics.observation_lists())
+
+    def _observation(self, agent: list[float], env: list[float]) -> dict:
+        """The observation dict of the 19-D state read as ``agent`` (8) and ``env`` (11) floats."""
         if self._episode_task is not None:
             self._vec[:] = agent + env  # float64, read by the task predicate in step()
         obs: dict[str, np.ndarray | dict[str, np.ndarray]] = {
-            F.ENV_KEY_STATE: np.array(agent, _FLOAT32)  # the same rounding as astype
+            _KEY_STATE: np.array(agent, _FLOAT32)  # the same rounding as astype
         }
-        if self.obs_type != "pixels_agent_pos":
-            obs[F.ENV_KEY_ENV_STATE] = np.array(env, _FLOAT32)
+        obs_type = self.obs_type
+        if obs_type != "pixels_agent_pos":
+            obs[_KEY_ENV_STATE] = np.array(env, _FLOAT32)
         if self.include_goal:
             if self.goal is None:
                 raise RuntimeError(
                     "PlayroomEnv: include_goal=True but no goal yet; reset(...) with a TaskInstance"
                 )
             obs[F.ENV_KEY_GOAL] = self.goal.astype(np.float32)
-        if self.obs_type.startswith("pixels"):
+        if obs_type.startswith("pixels"):
             obs[F.ENV_KEY_PIXELS] = {cam: self._render(cam, self.image_size) for cam in self.cameras}
         return obs
 

@@ -38,6 +38,11 @@ CAMERAS = ("side", "opposite", "top")
 
 _STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 _timers_off = engine_timers_off()
+_timers_enter, _timers_exit = _timers_off.enter, _timers_off.exit
+_mj_step, _mj_kinematics, _mj_com_pos = mujoco.mj_step, mujoco.mj_kinematics, mujoco.mj_comPos
+_greater = np.greater
+_SCENE_BOUNDS = tuple(zip(layout.SCENE_LOW.tolist(), layout.SCENE_HIGH.tolist(), strict=True))
+_SANK_Z = layout.BLOCK_FLAT_Z - 0.01
 _LIGHTS = slice(0, 3)  # userdata: light on/off
 _LATCHES = slice(3, 6)  # userdata: button held past press depth
 _LIGHT_ON_GAIN = 2.8  # rgb multiplier of a lit light over its "off" material colour
@@ -111,6 +116,8 @@ class PlayroomPhysics:
         arm_fingers = np.concatenate([self.arm_qadr, self.finger_qadr])
         self._arm_finger_q = d.qpos[_contiguous(arm_fingers, "arm and finger qpos")]
         self._button_q = d.qpos[_contiguous(self.button_qadr, "button qpos")]
+        self._button_entries = itemgetter(*self.button_qadr.tolist())
+        self._half = np.full(3, 0.5)
         self._ctrl_targets = d.ctrl[self.ctrl_arm.start : self.ctrl_fingers.stop]
         self.reset_home()
 
@@ -158,25 +165,46 @@ class PlayroomPhysics:
         MuJoCo's stage timers (``data.timer``) are off during the substeps unless :attr:`engine_timers` is
         True: bit-identical physics, about 6 % less of it (:mod:`.engine_timers`).
         """
-        if self.engine_timers:
-            mujoco.mj_step(self.model, self.data, self.n_substeps)
-        else:
-            with _timers_off:
-                mujoco.mj_step(self.model, self.data, self.n_substeps)
-        # positions changed in the last substep: refresh kinematics so observations match qpos exactly
-        mujoco.mj_kinematics(self.model, self.data)
-        mujoco.mj_comPos(self.model, self.data)
-        self._update_buttons()
+        self._advance()
+        self._update_buttons(*self._button_q.tolist())
 
-    def _update_buttons(self) -> None:
-        u = self._userdata
-        depths = self._button_q.tolist()
-        d0, d1, d2 = depths
+    def step_and_observe(self) -> tuple[list[float], list[float], str]:
+        """:meth:`step`, then :meth:`observation_lists` and :meth:`instability` of the new state.
+
+        The same values as the three calls, with ``qpos`` read once for the buttons, the observation and
+        the block check (the env's per-step path).
+        """
+        self._advance()
+        q = self._qpos.tolist()
+        self._update_buttons(*self._button_entries(q))
+        agent, env = self._observation_lists(q)
+        a = self.block_qadr
+        return agent, env, self._instability(q[a], q[a + 1], q[a + 2])
+
+    def _advance(self) -> None:
+        """The substeps, then the kinematics and centre-of-mass quantities of the final positions."""
+        m, d = self.model, self.data
+        if self.engine_timers:
+            _mj_step(m, d, self.n_substeps)
+        else:
+            _timers_enter()
+            try:
+                _mj_step(m, d, self.n_substeps)
+            finally:
+                _timers_exit()
+        # positions changed in the last substep: refresh kinematics so observations match qpos exactly
+        _mj_kinematics(m, d)
+        _mj_com_pos(m, d)
+
+    def _update_buttons(self, d0: float, d1: float, d2: float) -> None:
+        """Latch and toggle the lights from the red, green and blue button depths."""
         up = layout.BUTTON_RELEASE_DEPTH
-        if d0 < up and d1 < up and d2 < up and not any(self._latches.tolist()):
-            return  # fast path: every button up and re-armed
-        for i in range(3):
-            depth = depths[i]
+        if d0 < up and d1 < up and d2 < up:
+            l0, l1, l2 = self._latches.tolist()
+            if not (l0 or l1 or l2):
+                return  # fast path: every button up and re-armed
+        u = self._userdata
+        for i, depth in enumerate((d0, d1, d2)):
             if u[3 + i] == 0.0:
                 if depth > layout.BUTTON_PRESS_DEPTH:
                     u[3 + i] = 1.0
@@ -197,18 +225,22 @@ class PlayroomPhysics:
 
     def instability(self) -> str:
         """Why the simulation is not trustworthy now ('' if it is): NaN, MuJoCo warnings, block out of scene."""
+        x, y, z = self._block_xyz.tolist()
+        return self._instability(x, y, z)
+
+    def _instability(self, x: float, y: float, z: float) -> str:
+        """:meth:`instability` with the block position (x, y, z) already read."""
         warnings = sum(self._warning_number.tolist())
         if warnings != self._warnings_seen:
             self._warnings_seen = warnings
             names = [mujoco.mjtWarning(i).name for i, n in enumerate(self._warning_number) if n > 0]
             return f"MuJoCo warnings {names}"
-        x, y, z = self._block_xyz.tolist()
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             return "non-finite block position"
-        lo, hi = layout.SCENE_LOW, layout.SCENE_HIGH
-        if not (lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1] and lo[2] <= z <= hi[2]):
+        (x0, x1), (y0, y1), (z0, z1) = _SCENE_BOUNDS
+        if not (x0 <= x <= x1 and y0 <= y <= y1 and z0 <= z <= z1):
             return f"block left the scene at ({x:.3f}, {y:.3f}, {z:.3f})"
-        if z < layout.BLOCK_FLAT_Z - 0.01 and not self._block_over_drawer(x, y):
+        if z < _SANK_Z and not self._block_over_drawer(x, y):
             return f"block sank below the desk top at ({x:.3f}, {y:.3f}, {z:.3f})"
         return ""
 
@@ -224,7 +256,10 @@ class PlayroomPhysics:
 
     def observation_lists(self) -> tuple[list[float], list[float]]:
         """The 8-D ``agent_pos`` and 11-D ``environment_state`` as Python floats (the per-step read)."""
-        q = self._qpos.tolist()
+        return self._observation_lists(self._qpos.tolist())
+
+    def _observation_lists(self, q: list[float]) -> tuple[list[float], list[float]]:
+        """:meth:`observation_lists` from ``q``, all of ``qpos`` as floats."""
         r = self._ee_xmat.tolist()  # row-major world-from-EE
         # relative to home: R_rel = R_ee @ diag(1, -1, -1) (negate columns 1 and 2)
         rel = (r[0], -r[1], -r[2], r[3], -r[4], -r[5], r[6], -r[7], -r[8])
@@ -294,6 +329,10 @@ class PlayroomPhysics:
         self._ctrl[self.ctrl_arm] = arm_targets
         self._ctrl[self.ctrl_fingers] = finger_targets
 
+    def ctrl_targets_view(self) -> np.ndarray:
+        """The 7 arm then the 2 finger actuator targets as a live view into ``ctrl``."""
+        return self._ctrl_targets
+
     def set_ctrl_targets(self, targets: list[float]) -> None:
         """Set the 7 arm and 2 finger actuator targets from one sequence of 9 (arm first)."""
         self._ctrl_targets[:] = targets
@@ -337,7 +376,7 @@ class PlayroomPhysics:
 
     def lights_array(self) -> np.ndarray:
         """Red, green, blue light states as a new bool array."""
-        return self._lights_u > 0.5
+        return _greater(self._lights_u, self._half)  # lights > 0.5, without converting the scalar
 
     def set_lights(self, lights: tuple[bool, bool, bool] | np.ndarray) -> None:
         """Switch the three lights (red, green, blue) on/off (does not press any button)."""
