@@ -19,6 +19,7 @@ Per control step (30 Hz):
 from __future__ import annotations
 
 import math
+from operator import add as _add
 
 import mujoco
 import numpy as np
@@ -41,6 +42,13 @@ MAX_JOINT_STEP = 0.25
 """Largest joint-target change from the current joint angle per control step (rad)."""
 JOINT_LIMIT_MARGIN = 0.01
 """Joint targets stay this far inside the joint ranges (rad)."""
+
+# the per-step calls, bound once
+_isfinite, _sqrt = math.isfinite, math.sqrt
+_matmul, _subtract, _multiply = np.matmul, np.subtract, np.multiply
+_jac_site, _chol_factor, _chol_solve = mujoco.mj_jacSite, mujoco.mju_cholFactor, mujoco.mju_cholSolve
+_mat2quat, _axis_angle2quat, _mul_quat = mujoco.mju_mat2Quat, mujoco.mju_axisAngle2Quat, mujoco.mju_mulQuat
+_sub_quat, _rot_vec_quat = mujoco.mju_subQuat, mujoco.mju_rotVecQuat
 
 
 class DeltaEEController:
@@ -77,6 +85,7 @@ class DeltaEEController:
         self._dq = np.zeros(7)
         # buffers of the re-solve at the joint limits
         self._jf = np.zeros((6, 7))
+        self._jft = self._jf.T
         self._jv = np.zeros(6)
         self._free_mask = np.zeros(7)
         self._dq_fixed = np.zeros(7)
@@ -86,11 +95,14 @@ class DeltaEEController:
         self._rot = np.zeros(3)
         self._axis = np.zeros(3)
         self._ws = tuple(zip(layout.WORKSPACE_LOW.tolist(), layout.WORKSPACE_HIGH.tolist(), strict=True))
-        self._act_lo = ACTION_LOW.astype(np.float64).tolist()
-        self._act_hi = ACTION_HIGH.astype(np.float64).tolist()
+        self._act = tuple(
+            zip(ACTION_LOW.astype(np.float64).tolist(), ACTION_HIGH.astype(np.float64).tolist(), strict=True)
+        )
         # live views into mjData (stable for the lifetime of physics.data)
         self._ee_pos, self._ee_xmat = physics.ee_pos(), physics.ee_xmat()
         self._arm_finger_q = physics.arm_finger_qpos_view()
+        self._ctrl_targets = physics.ctrl_targets_view()
+        self._model, self._data, self._site = physics.model, physics.data, physics.ee_site
         self._targets = np.zeros(5)  # position target (3) and finger targets (2), read and written at once
         self.target_pos = self._targets[0:3]
         self.target_quat = np.zeros(4)
@@ -110,53 +122,57 @@ class DeltaEEController:
         Raises:
             ValueError: if an entry is NaN or infinite (nothing is changed then).
         """
-        lo, hi = self._act_lo, self._act_hi
         a = action.tolist() if isinstance(action, np.ndarray) else [float(v) for v in action]
-        if not all(map(math.isfinite, a)):
+        # a finite sum has only finite terms; a non-finite one (NaN, inf, or finite terms that overflow) is
+        # checked term by term
+        if not _isfinite(sum(a)) and not all(map(_isfinite, a)):
             raise ValueError(f"action: expected finite values, got {a}")
         # clamp(v) = min(max(v, low), high), written out: Python 3.12's min/max cost ~10x a comparison
-        a = [low if v < low else (high if v > high else v) for v, low, high in zip(a, lo, hi, strict=True)]
-        q, targets = self._arm_finger_q.tolist(), self._targets.tolist()
-        self._update_position_target(a, targets)
+        a = [
+            low if v < low else (high if v > high else v) for v, (low, high) in zip(a, self._act, strict=True)
+        ]
+        q, t = self._arm_finger_q.tolist(), self._targets.tolist()  # t: position target (3), fingers (2)
+        # position target: integrate, clip to the workspace box, leash to the actual end-effector; fills
+        # err[0:3] (each clamp is min(max(v, lo), hi) for lo <= hi, bit for bit)
+        err = []
+        for i, e, (lo, hi) in zip((0, 1, 2), self._ee_pos.tolist(), self._ws, strict=True):
+            v = t[i] + a[i]
+            v = lo if v < lo else (hi if v > hi else v)
+            lo, hi = e - MAX_POS_LEAD, e + MAX_POS_LEAD
+            v = lo if v < lo else (hi if v > hi else v)
+            t[i] = v
+            err.append(v - e)
+        self._err_pos[:] = err
         self._update_orientation_target(a)
         arm = self._solve_ik(q[0:7])
-        self._update_finger_targets(a, q[7:9], targets)
-        self._targets[:] = targets
-        self.physics.set_ctrl_targets(arm + targets[3:5])
-
-    def _update_position_target(self, a: list[float], targets: list[float]) -> None:
-        """Integrate, clip to the workspace box, leash to the actual end-effector (targets[0:3]); fills
-        err[0:3]."""
-        err = []
-        for i, (e_i, (lo, hi)) in enumerate(zip(self._ee_pos.tolist(), self._ws, strict=True)):
-            # each clamp below is min(max(v, lo), hi) for lo <= hi, bit for bit
-            v = targets[i] + a[i]
+        # finger targets: integrate, leash to the actual opening, clip to the finger range (clamps as above)
+        f_lo, f_hi = layout.FINGER_RANGE
+        for i, actual in ((3, q[7]), (4, q[8])):
+            v, lo, hi = t[i] + a[i + 3], actual - MAX_FINGER_LEAD, actual + MAX_FINGER_LEAD
             v = lo if v < lo else (hi if v > hi else v)
-            lo, hi = e_i - MAX_POS_LEAD, e_i + MAX_POS_LEAD
-            v = lo if v < lo else (hi if v > hi else v)
-            targets[i] = v
-            err.append(v - e_i)
-        self._err_pos[:] = err
+            t[i] = f_lo if v < f_lo else (f_hi if v > f_hi else v)
+        self._targets[:] = t
+        self._ctrl_targets[:] = arm + t[3:5]  # the 7 arm then the 2 finger actuators
 
     def _update_orientation_target(self, a: list[float]) -> None:
         """Target = exp(w) * target (world-frame increment), leashed to the actual orientation; fills err[3:6]."""
         quat, tq, rot = self._quat, self.target_quat, self._rot
-        mujoco.mju_mat2Quat(quat, self._ee_xmat)
+        _mat2quat(quat, self._ee_xmat)
         wx, wy, wz = a[3], a[4], a[5]
-        angle = math.sqrt(wx * wx + wy * wy + wz * wz)
+        angle = _sqrt(wx * wx + wy * wy + wz * wz)
         if angle > 1e-12:
             axis = self._axis
             axis[:] = (wx / angle, wy / angle, wz / angle)
-            mujoco.mju_axisAngle2Quat(self._dquat, axis, angle)
-            mujoco.mju_mulQuat(tq, self._dquat, tq)  # in place: MuJoCo multiplies into a temporary
-        mujoco.mju_subQuat(rot, tq, quat)  # target vs. current, in the end-effector frame
+            _axis_angle2quat(self._dquat, axis, angle)
+            _mul_quat(tq, self._dquat, tq)  # in place: MuJoCo multiplies into a temporary
+        _sub_quat(rot, tq, quat)  # target vs. current, in the end-effector frame
         rx, ry, rz = rot.tolist()
-        rot_err = math.sqrt(rx * rx + ry * ry + rz * rz)
+        rot_err = _sqrt(rx * rx + ry * ry + rz * rz)
         if rot_err > MAX_ROT_LEAD:
             rot *= MAX_ROT_LEAD / rot_err
             tq[:] = quat
             mujoco.mju_quatIntegrate(tq, rot, 1.0)
-        mujoco.mju_rotVecQuat(self._err_rot, rot, quat)  # error in the world frame
+        _rot_vec_quat(self._err_rot, rot, quat)  # error in the world frame
 
     def _solve_ik(self, q: list[float]) -> list[float]:
         """Joint targets q + dq, dq = z + J^T (J J^T + lambda^2 I)^-1 (e - J z), z = k (q_home - q).
@@ -164,31 +180,29 @@ class DeltaEEController:
         The element-wise steps run on Python floats: each is the one IEEE operation numpy did (an add, a
         multiply or a clamp), so the targets are bit for bit those of the numpy form (recordings unchanged).
         """
-        self.physics.ee_jacobian(self._jacp, self._jacr)
+        _jac_site(self._model, self._data, self._jacp, self._jacr, self._site)
         j, jt, z, rhs, y, dq, a6 = self._j, self._jt, self._z, self._rhs, self._y, self._dq, self._a
         zl = [qi * -NULL_SPACE_GAIN + hi for qi, hi in zip(q, self._home_scaled, strict=True)]
         z[:] = zl
-        np.matmul(j, z, out=rhs)
-        np.subtract(self._err, rhs, out=rhs)
-        np.matmul(j, jt, out=a6)
+        _matmul(j, z, out=rhs)
+        _subtract(self._err, rhs, out=rhs)
+        _matmul(j, jt, out=a6)
         a6 += self._lam2_eye
-        mujoco.mju_cholFactor(a6, 0.0)
-        mujoco.mju_cholSolve(y, a6, rhs)
-        np.matmul(jt, y, out=dq)
+        _chol_factor(a6, 0.0)
+        _chol_solve(y, a6, rhs)
+        _matmul(jt, y, out=dq)
         # limited per step (clip = max(min(x, hi), lo) for lo < hi) and kept inside the joint ranges
-        step, qt, hit = [], [], False
-        for d, zi, qi, (lo, hi) in zip(dq.tolist(), zl, q, self._limits, strict=True):
-            d += zi
-            d = -MAX_JOINT_STEP if d < -MAX_JOINT_STEP else (MAX_JOINT_STEP if d > MAX_JOINT_STEP else d)
-            step.append(d)
-            t = qi + d
-            hit = hit or t > hi or t < lo
-            qt.append(t)
-        if not hit:
+        m, nm = MAX_JOINT_STEP, -MAX_JOINT_STEP
+        step = [nm if d < nm else (m if d > m else d) for d in map(_add, dq.tolist(), zl)]
+        qt = list(map(_add, q, step))
+        for t, (lo, hi) in zip(qt, self._limits, strict=True):
+            if t > hi or t < lo:
+                break
+        else:
             return qt  # inside the ranges: clipping to them would change nothing
-        m, qt = MAX_JOINT_STEP, []
+        qt = []
         for qi, d, (lo, hi) in zip(q, self._resolve_at_limits(q, step, zl), self._limits, strict=True):
-            t = qi + (-m if d < -m else (m if d > m else d))
+            t = qi + (nm if d < nm else (m if d > m else d))
             qt.append(lo if t < lo else (hi if t > hi else t))
         return qt
 
@@ -208,44 +222,34 @@ class DeltaEEController:
         clip(qt, lo, hi) - q, dq))``, ``jf = j * free``, ``zf = z * free``, ``rhs = e - j @ dq_fixed -
         jf @ zf``, ``y = (jf @ jf.T + lambda^2 I)^-1 rhs``, ``dq = where(free, jf.T @ y + zf, dq_fixed)``.
         """
-        j, jf, rhs, a6, y = self._j, self._jf, self._rhs, self._a, self._y
-        m = MAX_JOINT_STEP
+        j, jf, jft, rhs, a6, y, jv = self._j, self._jf, self._jft, self._rhs, self._a, self._y, self._jv
+        m, nm, limits = MAX_JOINT_STEP, -MAX_JOINT_STEP, self._limits
         free = [True] * 7
         for _ in range(7):
-            newly = []
-            for f, qi, d, (lo, hi) in zip(free, q, dq, self._limits, strict=True):
-                t = qi + (-m if d < -m else (m if d > m else d))
-                newly.append(f and (t > hi or t < lo))
+            qt = [qi + (nm if d < nm else (m if d > m else d)) for qi, d in zip(q, dq, strict=True)]
+            newly = [f and (t > hi or t < lo) for f, t, (lo, hi) in zip(free, qt, limits, strict=True)]
             if not any(newly):
                 return dq
             free = [f and not n for f, n in zip(free, newly, strict=True)]
-            fixed = []  # dq_fixed
-            for f, n, qi, d, (lo, hi) in zip(free, newly, q, dq, self._limits, strict=True):
-                t = qi + (-m if d < -m else (m if d > m else d))
-                fixed.append(0.0 if f else ((lo if t < lo else (hi if t > hi else t)) - qi if n else d))
+            fixed = [  # dq_fixed
+                0.0 if f else ((lo if t < lo else (hi if t > hi else t)) - qi if n else d)
+                for f, n, qi, d, t, (lo, hi) in zip(free, newly, q, dq, qt, limits, strict=True)
+            ]
             mask = [1.0 if f else 0.0 for f in free]
             zf = [zi * w for zi, w in zip(z, mask, strict=True)]
             self._free_mask[:] = mask
             self._dq_fixed[:] = fixed
             self._zf[:] = zf
-            np.multiply(j, self._free_mask, out=jf)
-            np.matmul(j, self._dq_fixed, out=self._jv)
-            np.subtract(self._err, self._jv, out=rhs)
-            np.matmul(jf, self._zf, out=self._jv)
-            np.subtract(rhs, self._jv, out=rhs)
-            np.matmul(jf, jf.T, out=a6)
+            _multiply(j, self._free_mask, out=jf)
+            _matmul(j, self._dq_fixed, out=jv)
+            _subtract(self._err, jv, out=rhs)
+            _matmul(jf, self._zf, out=jv)
+            _subtract(rhs, jv, out=rhs)
+            _matmul(jf, jft, out=a6)
             a6 += self._lam2_eye
-            mujoco.mju_cholFactor(a6, 0.0)
-            mujoco.mju_cholSolve(y, a6, rhs)
-            np.matmul(jf.T, y, out=self._dq)
+            _chol_factor(a6, 0.0)
+            _chol_solve(y, a6, rhs)
+            _matmul(jft, y, out=self._dq)
             solved = self._dq.tolist()
             dq = [s + w if f else d for s, w, f, d in zip(solved, zf, free, fixed, strict=True)]
         return dq
-
-    def _update_finger_targets(self, a: list[float], fingers: list[float], targets: list[float]) -> None:
-        """Integrate, leash to the actual opening, clip to the finger range (targets[3:5])."""
-        f_lo, f_hi = layout.FINGER_RANGE
-        for i, actual in enumerate(fingers):  # clamps as in _update_position_target
-            v, lo, hi = targets[3 + i] + a[6 + i], actual - MAX_FINGER_LEAD, actual + MAX_FINGER_LEAD
-            v = lo if v < lo else (hi if v > hi else v)
-            targets[3 + i] = f_lo if v < f_lo else (f_hi if v > f_hi else v)
