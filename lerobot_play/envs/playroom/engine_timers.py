@@ -17,27 +17,24 @@ profiler) is not timed either. Blocks may nest and run in several threads; the l
 from __future__ import annotations
 
 import ctypes
-import glob
 import logging
-import os
 import threading
 
-import mujoco
+from lerobot_play.envs.playroom.libmujoco import library
 
 logger = logging.getLogger(__name__)
-
-_LIBRARY_PATTERNS = ("libmujoco.so*", "libmujoco*.dylib", "mujoco.dll")
 
 
 def _callback_slot() -> ctypes.c_void_p | None:
     """The ``mjcb_time`` global of the libmujoco that ``mujoco`` loaded, or None where it cannot be found."""
-    for pattern in _LIBRARY_PATTERNS:
-        for path in sorted(glob.glob(os.path.join(mujoco.__path__[0], pattern))):
-            try:
-                return ctypes.c_void_p.in_dll(ctypes.CDLL(path), "mjcb_time")
-            except (OSError, ValueError) as err:
-                logger.debug("mjcb_time not reachable in %s: %s", path, err)
-    return None
+    lib = library()
+    if lib is None:
+        return None
+    try:
+        return ctypes.c_void_p.in_dll(lib, "mjcb_time")
+    except ValueError as err:
+        logger.debug("mjcb_time not reachable in %s: %s", lib, err)
+        return None
 
 
 class _TimersOff:
