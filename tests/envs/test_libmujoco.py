@@ -1,4 +1,5 @@
-"""ctypes calls of libmujoco's routines (``libmujoco.bind``) give the bindings' bits."""
+"""ctypes calls of libmujoco's routines (``libmujoco.bind``) give the bindings' bits, and the controller steps
+the same trajectory through them as through the bindings' fallback."""
 
 from __future__ import annotations
 
@@ -8,7 +9,9 @@ import mujoco
 import numpy as np
 import pytest
 
+from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import libmujoco
+from lerobot_play.envs.playroom.env import PlayroomEnv
 
 SAMPLES = 2000
 
@@ -83,3 +86,40 @@ def test_bind_refuses_arrays_ctypes_would_misread():
         libmujoco.bind("mju_mulQuat", np.zeros(8)[::2], np.zeros(4), np.zeros(4))
     with pytest.raises(ValueError, match="float64 C-contiguous"):
         libmujoco.bind("mju_mulQuat", np.zeros(4, np.float32), np.zeros(4), np.zeros(4))
+
+
+def _trace(env: PlayroomEnv, actions: np.ndarray) -> bytes:
+    resolve, resolves = env.controller._resolve_at_limits, []
+
+    def counted(*args):
+        resolves.append(1)
+        return resolve(*args)
+
+    env.controller._resolve_at_limits = counted
+    obs, _ = env.reset(seed=5)
+    chunks = [obs[F.ENV_KEY_STATE].tobytes()]
+    d = env.physics.data
+    for a in actions:
+        obs, *_ = env.step(a)
+        chunks += [obs[F.ENV_KEY_STATE].tobytes(), obs[F.ENV_KEY_ENV_STATE].tobytes(), d.ctrl.tobytes()]
+    assert len(resolves) > 10  # the joint-limit re-solve ran
+    return b"".join(chunks)
+
+
+def test_the_controller_steps_the_same_through_the_bindings(monkeypatch):
+    """Random actions, then a push to the stops (the joint-limit re-solve), with and without ctypes."""
+    lo, hi = F.ACTION_LOW, F.ACTION_HIGH
+    rng = np.random.default_rng(1)
+    push = np.tile(hi, (120, 1))
+    push[:, 6:] = lo[6:]
+    actions = np.concatenate(
+        [rng.uniform(lo, hi, size=(120, 8)), push, 3 * rng.uniform(lo, hi, size=(60, 8))]
+    )
+    fast_env = PlayroomEnv(max_episode_steps=1000)
+    if libmujoco.library() is not None:
+        assert fast_env.controller._c_mul_quat.func is not mujoco.mju_mulQuat  # through ctypes
+    fast = _trace(fast_env, actions)
+    monkeypatch.setattr(libmujoco, "library", lambda: None)
+    slow_env = PlayroomEnv(max_episode_steps=1000)
+    assert slow_env.controller._c_mul_quat.func is mujoco.mju_mulQuat  # the bindings
+    assert _trace(slow_env, actions) == fast

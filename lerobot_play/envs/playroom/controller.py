@@ -18,14 +18,18 @@ Per control step (30 Hz):
 
 from __future__ import annotations
 
+import ctypes
 import math
 from operator import add as _add
+from operator import gt as _gt
+from operator import lt as _lt
 
 import mujoco
 import numpy as np
 
 from lerobot_play.datasets.features import ACTION_HIGH, ACTION_LOW
 from lerobot_play.envs.playroom import layout
+from lerobot_play.envs.playroom.libmujoco import bind
 from lerobot_play.envs.playroom.physics import PlayroomPhysics
 
 DLS_DAMPING = 0.05
@@ -43,12 +47,9 @@ MAX_JOINT_STEP = 0.25
 JOINT_LIMIT_MARGIN = 0.01
 """Joint targets stay this far inside the joint ranges (rad)."""
 
-# the per-step calls, bound once
+# the per-step calls that take varying arguments (those on fixed buffers are bound per controller)
 _isfinite, _sqrt = math.isfinite, math.sqrt
-_matmul, _subtract, _multiply = np.matmul, np.subtract, np.multiply
-_jac_site, _chol_factor, _chol_solve = mujoco.mj_jacSite, mujoco.mju_cholFactor, mujoco.mju_cholSolve
-_mat2quat, _axis_angle2quat, _mul_quat = mujoco.mju_mat2Quat, mujoco.mju_axisAngle2Quat, mujoco.mju_mulQuat
-_sub_quat, _rot_vec_quat = mujoco.mju_subQuat, mujoco.mju_rotVecQuat
+_matmul, _multiply = np.matmul, np.multiply
 
 
 class DeltaEEController:
@@ -76,6 +77,7 @@ class DeltaEEController:
         self._qhi = physics.arm_range[:, 1] - JOINT_LIMIT_MARGIN
         self._q_home_scaled = NULL_SPACE_GAIN * layout.HOME_ARM_QPOS
         self._limits = tuple(zip(self._qlo.tolist(), self._qhi.tolist(), strict=True))
+        self._qlo_list, self._qhi_list = self._qlo.tolist(), self._qhi.tolist()
         self._home_scaled = self._q_home_scaled.tolist()
         self._err = np.zeros(6)
         self._err_pos, self._err_rot = self._err[0:3], self._err[3:6]  # mju_rotVecQuat fills err_rot
@@ -102,12 +104,50 @@ class DeltaEEController:
         self._ee_pos, self._ee_xmat = physics.ee_pos(), physics.ee_xmat()
         self._arm_finger_q = physics.arm_finger_qpos_view()
         self._ctrl_targets = physics.ctrl_targets_view()
-        self._model, self._data, self._site = physics.model, physics.data, physics.ee_site
         self._targets = np.zeros(5)  # position target (3) and finger targets (2), read and written at once
         self.target_pos = self._targets[0:3]
-        self.target_quat = np.zeros(4)
+        self._target_quat = np.zeros(4)
         self.finger_target = self._targets[3:5]
+        self._bind_routines()
         self.reset()
+
+    @property
+    def target_quat(self) -> np.ndarray:
+        """The orientation target (w, x, y, z), a buffer the controller updates in place."""
+        return self._target_quat
+
+    @target_quat.setter
+    def target_quat(self, value: np.ndarray) -> None:
+        self._target_quat[:] = value  # the per-step routines are bound to this buffer
+
+    def _bind_routines(self) -> None:
+        """The per-step MuJoCo routines with their buffers fixed (:func:`.libmujoco.bind`: ctypes calls of
+        the same C functions on the same memory, the same bits as the bindings' calls)."""
+        p, quat, tq, rot, a6, y, rhs, err = (
+            self.physics,
+            self._quat,
+            self._target_quat,
+            self._rot,
+            self._a,
+            self._y,
+            self._rhs,
+            self._err,
+        )
+        a6_flat, lam_flat = a6.reshape(36), self._lam2_eye.reshape(36)  # views
+        self._c_mat2quat = bind("mju_mat2Quat", quat, self._ee_xmat)
+        self._angle = ctypes.c_double()  # the rotation increment's angle, set before each call
+        self._c_axis_angle = bind("mju_axisAngle2Quat", self._dquat, self._axis, self._angle)
+        self._c_mul_quat = bind("mju_mulQuat", tq, self._dquat, tq)
+        self._c_sub_quat = bind("mju_subQuat", rot, tq, quat)
+        self._c_rot_err = bind("mju_rotVecQuat", self._err_rot, rot, quat)
+        self._c_jacobian = bind("mj_jacSite", p.model, p.data, self._jacp, self._jacr, p.ee_site)
+        self._c_rhs = bind("mju_sub", rhs, err, rhs, c_args=(rhs, err, rhs, 6))  # rhs = e - (J z)
+        self._c_damp = bind("mju_addTo", a6_flat, lam_flat, c_args=(a6_flat, lam_flat, 36))  # A += lambda^2 I
+        self._c_chol_factor = bind("mju_cholFactor", a6, 0.0, c_args=(a6, 6, 0.0))
+        self._c_chol_solve = bind("mju_cholSolve", y, a6, rhs, c_args=(y, a6, rhs, 6))
+        jv = self._jv
+        self._c_rhs_fixed = bind("mju_sub", rhs, err, jv, c_args=(rhs, err, jv, 6))  # rhs = e - (J dq_fixed)
+        self._c_rhs_free = bind("mju_sub", rhs, rhs, jv, c_args=(rhs, rhs, jv, 6))  # rhs -= (Jf zf)
 
     def reset(self) -> None:
         """Set the targets to the current end-effector pose and finger openings."""
@@ -156,23 +196,24 @@ class DeltaEEController:
 
     def _update_orientation_target(self, a: list[float]) -> None:
         """Target = exp(w) * target (world-frame increment), leashed to the actual orientation; fills err[3:6]."""
-        quat, tq, rot = self._quat, self.target_quat, self._rot
-        _mat2quat(quat, self._ee_xmat)
+        rot = self._rot
+        self._c_mat2quat()  # quat = the current orientation
         wx, wy, wz = a[3], a[4], a[5]
         angle = _sqrt(wx * wx + wy * wy + wz * wz)
         if angle > 1e-12:
-            axis = self._axis
-            axis[:] = (wx / angle, wy / angle, wz / angle)
-            _axis_angle2quat(self._dquat, axis, angle)
-            _mul_quat(tq, self._dquat, tq)  # in place: MuJoCo multiplies into a temporary
-        _sub_quat(rot, tq, quat)  # target vs. current, in the end-effector frame
+            self._axis[:] = (wx / angle, wy / angle, wz / angle)
+            self._angle.value = angle
+            self._c_axis_angle()  # dquat = the increment
+            self._c_mul_quat()  # target = dquat * target, in place: MuJoCo multiplies into a temporary
+        self._c_sub_quat()  # rot = target vs. current, in the end-effector frame
         rx, ry, rz = rot.tolist()
         rot_err = _sqrt(rx * rx + ry * ry + rz * rz)
         if rot_err > MAX_ROT_LEAD:
             rot *= MAX_ROT_LEAD / rot_err
-            tq[:] = quat
+            tq = self._target_quat
+            tq[:] = self._quat
             mujoco.mju_quatIntegrate(tq, rot, 1.0)
-        _rot_vec_quat(self._err_rot, rot, quat)  # error in the world frame
+        self._c_rot_err()  # err[3:6] = rot in the world frame
 
     def _solve_ik(self, q: list[float]) -> list[float]:
         """Joint targets q + dq, dq = z + J^T (J J^T + lambda^2 I)^-1 (e - J z), z = k (q_home - q).
@@ -180,25 +221,22 @@ class DeltaEEController:
         The element-wise steps run on Python floats: each is the one IEEE operation numpy did (an add, a
         multiply or a clamp), so the targets are bit for bit those of the numpy form (recordings unchanged).
         """
-        _jac_site(self._model, self._data, self._jacp, self._jacr, self._site)
-        j, jt, z, rhs, y, dq, a6 = self._j, self._jt, self._z, self._rhs, self._y, self._dq, self._a
+        self._c_jacobian()
+        j, jt, z, rhs, y, dq = self._j, self._jt, self._z, self._rhs, self._y, self._dq
         zl = [qi * -NULL_SPACE_GAIN + hi for qi, hi in zip(q, self._home_scaled, strict=True)]
         z[:] = zl
         _matmul(j, z, out=rhs)
-        _subtract(self._err, rhs, out=rhs)
-        _matmul(j, jt, out=a6)
-        a6 += self._lam2_eye
-        _chol_factor(a6, 0.0)
-        _chol_solve(y, a6, rhs)
+        self._c_rhs()  # rhs = e - rhs (numpy's subtract, element for element)
+        _matmul(j, jt, out=self._a)
+        self._c_damp()  # a += lambda^2 I (numpy's add, element for element)
+        self._c_chol_factor()
+        self._c_chol_solve()  # y = a^-1 rhs
         _matmul(jt, y, out=dq)
         # limited per step (clip = max(min(x, hi), lo) for lo < hi) and kept inside the joint ranges
         m, nm = MAX_JOINT_STEP, -MAX_JOINT_STEP
         step = [nm if d < nm else (m if d > m else d) for d in map(_add, dq.tolist(), zl)]
         qt = list(map(_add, q, step))
-        for t, (lo, hi) in zip(qt, self._limits, strict=True):
-            if t > hi or t < lo:
-                break
-        else:
+        if not (any(map(_gt, qt, self._qhi_list)) or any(map(_lt, qt, self._qlo_list))):
             return qt  # inside the ranges: clipping to them would change nothing
         qt = []
         for qi, d, (lo, hi) in zip(q, self._resolve_at_limits(q, step, zl), self._limits, strict=True):
@@ -222,7 +260,7 @@ class DeltaEEController:
         clip(qt, lo, hi) - q, dq))``, ``jf = j * free``, ``zf = z * free``, ``rhs = e - j @ dq_fixed -
         jf @ zf``, ``y = (jf @ jf.T + lambda^2 I)^-1 rhs``, ``dq = where(free, jf.T @ y + zf, dq_fixed)``.
         """
-        j, jf, jft, rhs, a6, y, jv = self._j, self._jf, self._jft, self._rhs, self._a, self._y, self._jv
+        j, jf, jft, y, jv = self._j, self._jf, self._jft, self._y, self._jv
         m, nm, limits = MAX_JOINT_STEP, -MAX_JOINT_STEP, self._limits
         free = [True] * 7
         for _ in range(7):
@@ -242,13 +280,13 @@ class DeltaEEController:
             self._zf[:] = zf
             _multiply(j, self._free_mask, out=jf)
             _matmul(j, self._dq_fixed, out=jv)
-            _subtract(self._err, jv, out=rhs)
+            self._c_rhs_fixed()  # rhs = e - jv
             _matmul(jf, self._zf, out=jv)
-            _subtract(rhs, jv, out=rhs)
-            _matmul(jf, jft, out=a6)
-            a6 += self._lam2_eye
-            _chol_factor(a6, 0.0)
-            _chol_solve(y, a6, rhs)
+            self._c_rhs_free()  # rhs -= jv
+            _matmul(jf, jft, out=self._a)
+            self._c_damp()
+            self._c_chol_factor()
+            self._c_chol_solve()
             _matmul(jft, y, out=self._dq)
             solved = self._dq.tolist()
             dq = [s + w if f else d for s, w, f, d in zip(solved, zf, free, fixed, strict=True)]
