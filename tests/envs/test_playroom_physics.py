@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 from env_driving import drive_to
@@ -9,7 +10,8 @@ from env_driving import drive_to
 from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import layout
 from lerobot_play.envs.playroom.env import PlayroomEnv
-from lerobot_play.envs.playroom.physics import PlayroomPhysics
+from lerobot_play.envs.playroom.physics import PlayroomPhysics, _quat_to_block_euler
+from lerobot_play.envs.playroom.state import _block_euler_from_rowmajor
 
 RANDOM_EPISODES = 12  # x 240 steps of uniform random actions
 ZERO_EPISODES = 4  # x 240 steps of zero actions
@@ -130,3 +132,43 @@ def test_hindsight_labels_from_float32_observations_match_live_success():
             relabelled.append(get_task("open_drawer").predicate(start, now))
             assert ("open_drawer" in achieved_tasks(start, now)) == relabelled[-1]
     assert any(live) and live == relabelled
+
+
+def _full_matrix_block_euler(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """The block's angles through the whole row-major rotation matrix of (w, x, y, z)."""
+    r = (
+        1 - 2 * (y * y + z * z),
+        2 * (x * y - w * z),
+        2 * (x * z + w * y),
+        2 * (x * y + w * z),
+        1 - 2 * (x * x + z * z),
+        2 * (y * z - w * x),
+        2 * (x * z - w * y),
+        2 * (y * z + w * x),
+        1 - 2 * (x * x + y * y),
+    )
+    return _block_euler_from_rowmajor(r)
+
+
+def test_block_angles_from_the_quaternion_match_the_full_matrix_bit_for_bit():
+    """physics computes only the matrix entries the angles read; the same floats as the whole matrix, also
+    at the upright block's gimbal lock (pitch = +-90 deg) and around it."""
+    rng = np.random.default_rng(0)
+    quats = [q / np.linalg.norm(q) for q in rng.standard_normal((20000, 4))]
+    s = np.sqrt(0.5)
+    for tilt in (0.0, 1e-12, 1e-9, 1e-6, 1e-4):  # upright about +-y, slightly off, turned about z
+        for yaw in np.linspace(-np.pi, np.pi, 9):
+            for sign in (1.0, -1.0):
+                up = np.array([s, 0.0, sign * s, 0.0]) + tilt * rng.standard_normal(4)
+                turn = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
+                q = np.zeros(4)
+                mujoco.mju_mulQuat(q, turn, up / np.linalg.norm(up))
+                quats.append(q)
+    locked = 0
+    for q in quats:
+        w, x, y, z = q.tolist()
+        expected = _full_matrix_block_euler(w, x, y, z)
+        assert _quat_to_block_euler([w, x, y, z]) == expected
+        assert np.array([_quat_to_block_euler([w, x, y, z])]).tobytes() == np.array([expected]).tobytes()
+        locked += expected[0] == 0.0 and abs(abs(expected[1]) - np.pi / 2) < 1e-4
+    assert locked > 20  # the gimbal-lock branch was exercised

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike
 from lerobot_play.datasets.features import FULL_STATE_DIM, STATE_DIM
 from lerobot_play.envs.playroom import layout
 from lerobot_play.envs.playroom.engine_timers import engine_timers_off
-from lerobot_play.envs.playroom.state import SceneState, _block_euler_from_rowmajor, _ee_euler_from_rowmajor
+from lerobot_play.envs.playroom.state import _GIMBAL_LOCK_SIN, SceneState, _ee_euler_from_rowmajor
 
 ASSETS_DIR = Path(__file__).parent / "assets"
 SCENE_XML = ASSETS_DIR / "scene.xml"
@@ -404,19 +404,18 @@ def _contiguous(addresses: np.ndarray, what: str) -> slice:
 
 
 def _quat_to_block_euler(q: list[float]) -> tuple[float, float, float]:
+    """The block's Euler angles of its unit quaternion ``q`` (w, x, y, z): ``_block_euler_from_rowmajor``
+    of the rotation matrix, with only the matrix entries it reads computed, each by the same operations as in
+    the full matrix (so the same floats; ``tests/envs/test_playroom_physics.py``)."""
     w, x, y, z = q
-    r = (
-        1 - 2 * (y * y + z * z),
-        2 * (x * y - w * z),
-        2 * (x * z + w * y),
-        2 * (x * y + w * z),
-        1 - 2 * (x * x + z * z),
-        2 * (y * z - w * x),
-        2 * (x * z - w * y),
-        2 * (y * z + w * x),
-        1 - 2 * (x * x + y * y),
-    )
-    return _block_euler_from_rowmajor(r)
+    sp = -(2 * (x * z - w * y))  # -R[2, 0]
+    sp = 1.0 if sp > 1.0 else (-1.0 if sp < -1.0 else sp)
+    pitch = math.asin(sp)
+    if abs(sp) > _GIMBAL_LOCK_SIN:  # roll = 0, yaw from R[0, 1] and R[1, 1]
+        return 0.0, pitch, math.atan2(-(2 * (x * y - w * z)), 1 - 2 * (x * x + z * z))
+    # roll from R[2, 1] and R[2, 2], yaw from R[1, 0] and R[0, 0]
+    roll = math.atan2(2 * (y * z + w * x), 1 - 2 * (x * x + y * y))
+    return roll, pitch, math.atan2(2 * (x * y + w * z), 1 - 2 * (y * y + z * z))
 
 
 __all__ = ["CAMERAS", "SCENE_XML", "PhysicsUnstableError", "PlayroomPhysics"]
