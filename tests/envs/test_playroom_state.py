@@ -51,3 +51,19 @@ def test_block_axis_helpers():
     assert upright.block_long_axis_up() == pytest.approx(1.0)
     np.testing.assert_allclose(flat.block_yaw_axis(), [0.0, 1.0], atol=1e-9)
     assert upright.block_yaw_axis() == (0.0, 0.0)
+
+
+def test_the_envs_fast_snapshot_has_the_fields_of_the_dataclass_one():
+    """``_of_views`` (the env's per-step path, no dataclass ``__init__``) builds the same snapshot as the
+    constructor: the same fields, values and types, still frozen."""
+    v = np.random.default_rng(0).standard_normal(F.FULL_STATE_DIM)
+    views = SceneState._vector_views(v)
+    fast = SceneState._of_views(views, float(v[14]), float(v[15]), lights=(True, False, True))
+    slow = SceneState(*views[:5], float(v[14]), float(v[15]), views[5], lights=(True, False, True))
+    assert repr(fast) == repr(slow)
+    assert vars(fast).keys() == vars(slow).keys()
+    for name, value in vars(slow).items():
+        assert type(getattr(fast, name)) is type(value)
+    np.testing.assert_array_equal(fast.to_vector(), v)
+    with pytest.raises(AttributeError):
+        fast.door = 0.0

@@ -72,6 +72,7 @@ _RESET_OPTIONS = ("instance", "arm")
 _ACTION_SHAPE = (F.ACTION_DIM,)
 _FLOAT32 = np.dtype(np.float32)
 _KEY_STATE, _KEY_ENV_STATE = F.ENV_KEY_STATE, F.ENV_KEY_ENV_STATE
+_ENV_DOOR, _ENV_DRAWER = F.ENV_NAMES.index("door"), F.ENV_NAMES.index("drawer")
 
 
 class PlayroomEnv(gym.Env):
@@ -152,6 +153,7 @@ class PlayroomEnv(gym.Env):
         self.action_space = spaces.Box(F.ACTION_LOW, F.ACTION_HIGH, dtype=np.float32)
         self.observation_space = self._make_observation_space()
         self._vec = np.zeros(F.FULL_STATE_DIM)
+        self._vec_views = SceneState._vector_views(self._vec)
         self._start: SceneState | None = None
         self._episode_task: Task | None = self._task
         self.goal: np.ndarray | None = None
@@ -306,7 +308,8 @@ class PlayroomEnv(gym.Env):
         if task is not None and not reason:
             if self._start is None:  # reset() snapshots it
                 raise RuntimeError("PlayroomEnv.step: call reset() first")
-            success = task.predicate(self._start, SceneState._from_trusted(self._vec))
+            now = SceneState._of_views(self._vec_views, env[_ENV_DOOR], env[_ENV_DRAWER])  # _vec: this step
+            success = task.predicate(self._start, now)
         if reason:
             if self.raise_on_unstable:
                 raise PhysicsUnstableError(reason)

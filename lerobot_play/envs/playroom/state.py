@@ -70,18 +70,44 @@ class SceneState:
 
     @classmethod
     def _from_trusted(cls, v: np.ndarray, lights: tuple[bool, bool, bool] | None = None) -> SceneState:
-        """Views into a float64 (19,) vector already known to be valid (the env's per-step fast path)."""
-        return cls(
-            ee_pos=v[_EE_POS],
-            ee_euler=v[_EE_EULER],
-            fingers=v[_FINGERS],
-            block_pos=v[_BLOCK_POS],
-            block_euler=v[_BLOCK_EULER],
-            door=float(v[_DOOR]),
-            drawer=float(v[_DRAWER]),
-            buttons=v[_BUTTONS],
-            lights=lights,
-        )
+        """Views into a float64 (19,) vector already known to be valid."""
+        return cls._of_views(cls._vector_views(v), float(v[_DOOR]), float(v[_DRAWER]), lights)
+
+    @staticmethod
+    def _vector_views(v: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The array fields' views into a 19-D vector: ee_pos, ee_euler, fingers, block_pos, block_euler,
+        buttons."""
+        return v[_EE_POS], v[_EE_EULER], v[_FINGERS], v[_BLOCK_POS], v[_BLOCK_EULER], v[_BUTTONS]
+
+    @classmethod
+    def _of_views(
+        cls,
+        views: tuple[np.ndarray, ...],
+        door: float,
+        drawer: float,
+        lights: tuple[bool, bool, bool] | None = None,
+    ) -> SceneState:
+        """A snapshot of :meth:`_vector_views` of a valid vector, with its door and drawer entries as floats
+        (the env's per-step fast path: views made once into its state buffer).
+
+        The fields are set without the dataclass ``__init__``, whose nine frozen-field writes cost about 2 us;
+        the snapshot is the same.
+        """
+        ee_pos, ee_euler, fingers, block_pos, block_euler, buttons = views
+        state = object.__new__(cls)
+        fields = {
+            "ee_pos": ee_pos,
+            "ee_euler": ee_euler,
+            "fingers": fingers,
+            "block_pos": block_pos,
+            "block_euler": block_euler,
+            "door": door,
+            "drawer": drawer,
+            "buttons": buttons,
+            "lights": lights,
+        }
+        object.__setattr__(state, "__dict__", fields)
+        return state
 
     @classmethod
     def from_observation(cls, agent_pos: np.ndarray, environment_state: np.ndarray) -> SceneState:
