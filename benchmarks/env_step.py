@@ -10,7 +10,7 @@ playroom.engine_timers`), so the timers' cost counts on neither side.
 Every step is timed individually in several interleaved repetitions and the per-step minimum is kept,
 which makes the numbers robust to other load on a shared 2-core machine.
 
-The last line is ``env_overhead_ratio=<env step time / raw physics time>`` (target <= 1.15, issue 25; 1.37 on
+The last line is ``env_overhead_ratio=<env step time / raw physics time>`` (target <= 1.15, issue 25; 1.29 on
 the Zen 3 box under load, docs/playroom.md "Performance").
 
 Usage: ``.venv/bin/python benchmarks/env_step.py [--steps=1000] [--reps=5] [--seed=0] [--task=NAME]``
