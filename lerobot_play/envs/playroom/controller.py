@@ -56,8 +56,9 @@ class DeltaEEController:
     """Integrates delta actions into a Cartesian target and maps it to joint targets.
 
     Written for speed (it runs every control step): the per-joint and per-axis arithmetic on Python
-    floats, numpy only for the three products with the Jacobian (the same BLAS calls as ever), MuJoCo's C
-    routines for the quaternion maths and the 6x6 Cholesky solve, and no per-step numpy allocation.
+    floats, numpy only for the three products with the Jacobian (numpy's BLAS calls: another kernel would
+    change the bits), MuJoCo's C routines for the quaternion maths, the Jacobian and the 6x6 Cholesky solve
+    called through ctypes on buffers fixed once (:func:`.libmujoco.bind`), and no per-step numpy allocation.
 
     Args:
         physics: the scene to control.
