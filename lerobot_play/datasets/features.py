@@ -178,6 +178,7 @@ ENV_KEY_STATE = "agent_pos"
 ENV_KEY_ENV_STATE = "environment_state"
 ENV_KEY_GOAL = "goal"
 ENV_KEY_PIXELS = "pixels"
+ENV_KEY_OVERVIEW = "overview"
 
 # Where an episode came from, stored per frame in the `source` column (see datasets/README in docs).
 SOURCE_KEY = "source"

@@ -52,6 +52,36 @@ def test_stock_make_env_builds_the_18_task_suite():
         suite[0].close()
 
 
+def test_the_overview_map_is_optional_and_changes_no_other_observation():
+    from lerobot_play.envs.playroom import overview
+    from lerobot_play.envs.playroom.integration import OVERVIEW_KEY
+
+    runs = {}
+    for flag in (True, False):
+        vec = make_env(PlayroomEnvConfig(task="open_drawer", overview=flag), n_envs=2)["open_drawer"][0]
+        assert (OVERVIEW_KEY in vec.descriptor.observation_space().spaces) is flag
+        obs, _ = vec.reset(seed=3)
+        frames = [obs]
+        for step in range(5):
+            action = np.full((2, F.ACTION_DIM), 0.2 * (-1) ** step, np.float32)
+            frames.append(vec.step(action)[0])
+        vec.close()
+        runs[flag] = frames
+    for with_map, without in zip(runs[True], runs[False], strict=True):
+        image = with_map.pop(OVERVIEW_KEY)
+        assert image.shape == (2, overview.HEIGHT, overview.WIDTH, 3) and image.dtype == np.uint8
+        state = np.concatenate([with_map[F.OBS_STATE][1], with_map[F.OBS_ENV_STATE][1]])
+        np.testing.assert_array_equal(image[1], overview.draw(state, with_map[F.OBS_GOAL][1]))
+        assert sorted(with_map) == sorted(without)
+        for key, value in with_map.items():
+            np.testing.assert_array_equal(value, without[key])
+
+
+def test_the_overview_needs_the_environment_state():
+    with pytest.raises(ValueError, match="overview.*pixels_agent_pos"):
+        PlayroomEnv(obs_type="pixels_agent_pos", overview=True)
+
+
 def test_the_integration_describes_the_env_without_building_it():
     from lerobot.sim.integrations import playroom
 

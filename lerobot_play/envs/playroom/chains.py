@@ -370,6 +370,8 @@ class PlayroomChainEnv(PlayroomEnv):
                 goal = self._begin_subtask(nxt, self.chain.goals[self.subtasks_done])
                 self.task_description = get_task(nxt).description
                 obs[F.ENV_KEY_GOAL] = goal.astype(np.float32)
+                if self.overview:
+                    self._draw_overview(obs)  # with the next subgoal
             else:
                 self._episode_task = None  # chain done: no predicate is checked any more
         info = self._chain_info(info)

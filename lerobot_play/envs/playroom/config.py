@@ -139,6 +139,11 @@ class PlayroomEnvConfig(EnvConfig):
         ee_perturbation_m: robustness protocol: at each reset the end-effector is driven by a random
             offset of norm uniform in [0, ee_perturbation_m] (m); 0 = off. The goal is unchanged.
         chain_version: version of the shipped chains (``suite/chains_<version>``) used by ``chain_N`` tasks.
+        overview: state observations carry ``observation.images.overview``, a top-down map drawn from the
+            state, from which ``lerobot-eval`` renders its videos (the ``pixels_*`` obs types have their
+            cameras instead). ``false`` leaves it out for an eval that renders no video (``lerobot-play
+            eval`` does so by default): about 0.1 ms less per env step, and no 96 x 128 image for LeRobot
+            to convert to float every step. No policy reads it.
     """
 
     task: str | None = "all"
@@ -155,6 +160,7 @@ class PlayroomEnvConfig(EnvConfig):
     observation_width: int = 128
     ee_perturbation_m: float = 0.0
     chain_version: str = "v1"
+    overview: bool = True
     features: dict[str, PolicyFeature] = field(default_factory=dict)
     features_map: dict[str, str] = field(default_factory=dict)
 
@@ -237,6 +243,7 @@ class PlayroomEnvConfig(EnvConfig):
             "cameras": tuple(self.cameras),
             "image_size": (self.observation_height, self.observation_width),
             "ee_perturbation_m": float(self.ee_perturbation_m),
+            "overview": bool(self.overview) and not self.obs_type.startswith("pixels"),
         }
 
     def _load_suite(self) -> dict[str, list] | None:

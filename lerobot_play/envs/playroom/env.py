@@ -40,6 +40,7 @@ from gymnasium import spaces
 
 from lerobot_play.datasets import features as F
 from lerobot_play.envs.playroom import layout, scenes
+from lerobot_play.envs.playroom import overview as overview_map
 from lerobot_play.envs.playroom.controller import DeltaEEController
 from lerobot_play.envs.playroom.instances import TaskInstance
 from lerobot_play.envs.playroom.physics import CAMERAS, PhysicsUnstableError, PlayroomPhysics
@@ -96,6 +97,9 @@ class PlayroomEnv(gym.Env):
         ee_perturbation_m: robustness protocol: after each reset, drive the end-effector by a random
             offset of norm uniform in [0, ee_perturbation_m] (m) through the controller and let it settle
             (``info["ee_offset"]``); 0 = no perturbation. The goal is unchanged.
+        overview: add ``overview``, the top-down map of the state and goal (:mod:`.overview`, a
+            (96, 128, 3) uint8 image), to every observation: the frames of ``lerobot-eval``'s videos of a
+            state-only env. It costs about 0.1 ms a step and changes nothing else.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": F.FPS}
@@ -115,6 +119,7 @@ class PlayroomEnv(gym.Env):
         terminate_on_success: bool = True,
         raise_on_unstable: bool = False,
         ee_perturbation_m: float = 0.0,
+        overview: bool = False,
     ):
         self._task: Task | None = get_task(task) if task is not None else None
         _check_choice("obs_type", obs_type, OBS_TYPES)
@@ -128,6 +133,11 @@ class PlayroomEnv(gym.Env):
         for name, size in (("image_size", image_size), ("render_size", render_size)):
             if len(size) != 2 or not all(isinstance(v, int) and 1 <= v <= 480 for v in size) or size[1] > 640:
                 raise ValueError(f"{name}: expected (height<=480, width<=640) positive ints, got {size!r}")
+        if overview and obs_type == "pixels_agent_pos":
+            raise ValueError(
+                "overview: the map is drawn from the environment state, which obs_type "
+                "'pixels_agent_pos' does not observe; use overview=False or another obs_type"
+            )
         if not (isinstance(ee_perturbation_m, int | float) and 0.0 <= ee_perturbation_m <= 1.0):
             raise ValueError(f"ee_perturbation_m: expected a float in [0, 1] (m), got {ee_perturbation_m!r}")
         self.ee_perturbation_m = float(ee_perturbation_m)
@@ -144,6 +154,7 @@ class PlayroomEnv(gym.Env):
         self.render_size = (render_size[0], render_size[1])
         self.terminate_on_success = terminate_on_success
         self.raise_on_unstable = raise_on_unstable
+        self.overview = bool(overview)
 
         self.physics = PlayroomPhysics()
         self.controller = DeltaEEController(self.physics)
@@ -176,6 +187,10 @@ class PlayroomEnv(gym.Env):
             h, w = self.image_size
             obs[F.ENV_KEY_PIXELS] = spaces.Dict(
                 {cam: spaces.Box(0, 255, (h, w, 3), dtype=np.uint8) for cam in self.cameras}
+            )
+        if self.overview:
+            obs[F.ENV_KEY_OVERVIEW] = spaces.Box(
+                0, 255, (overview_map.HEIGHT, overview_map.WIDTH, 3), dtype=np.uint8
             )
         return spaces.Dict(obs)
 
@@ -339,7 +354,14 @@ class PlayroomEnv(gym.Env):
             obs[F.ENV_KEY_GOAL] = self.goal.astype(np.float32)
         if obs_type.startswith("pixels"):
             obs[F.ENV_KEY_PIXELS] = {cam: self._render(cam, self.image_size) for cam in self.cameras}
+        if self.overview:
+            self._draw_overview(obs)
         return obs
+
+    def _draw_overview(self, obs: dict) -> None:
+        """Set ``obs["overview"]``: the map of the observation's state and goal (as LeRobot receives them)."""
+        state = np.concatenate([obs[_KEY_STATE], obs[_KEY_ENV_STATE]])
+        obs[F.ENV_KEY_OVERVIEW] = overview_map.draw(state, obs.get(F.ENV_KEY_GOAL))
 
     def _info(self, success: bool, reason: str) -> dict:
         return {

@@ -13,7 +13,8 @@ builds one env in the calling process (or a forkserver worker) from plain, pickl
 named by version or path and loaded there (once per process).
 
 State observations (no camera) also carry ``observation.images.overview``, a top-down map drawn from the
-state (:mod:`.overview`): LeRobot takes ``lerobot-eval``'s video frames from the first RGB observation.
+state (:mod:`.overview`) by the env: LeRobot takes ``lerobot-eval``'s video frames from the first RGB
+observation. ``--env.overview=false`` leaves it out (an eval that renders no video).
 Observations with the environment state also carry ``observation.block_rotation``, computed from it as the
 play datasets store it (``state.block_rotation_feature``), so a stock policy trained on play data (which
 takes every ``observation.*`` feature of the dataset as an input) finds each of its inputs in the sim.
@@ -98,16 +99,16 @@ def env_fns(
 
 
 def canonical_observation(obs: dict[str, Any]) -> dict[str, np.ndarray]:
-    """LeRobot's keys for a Playroom observation; one with the environment state gets the block rotation, a
-    state observation (no camera) the overview map."""
-    from lerobot_play.envs.playroom import overview
-
+    """LeRobot's keys for a Playroom observation; one with the environment state gets the block rotation, the
+    env's ``overview`` map (``PlayroomEnv(overview=True)``) becomes ``observation.images.overview``."""
+    overview = obs.get(F.ENV_KEY_OVERVIEW)
+    if overview is not None:
+        obs = {k: v for k, v in obs.items() if k != F.ENV_KEY_OVERVIEW}
     out = lerobot_sim_utils.canonical_observation(obs)
     if OBS_ENV_STATE in out:
         out[F.OBS_BLOCK_ROTATION] = block_rotation_feature(out[OBS_ENV_STATE])
-    if F.ENV_KEY_PIXELS not in obs and OBS_ENV_STATE in out:
-        state = np.concatenate([out[OBS_STATE], out[OBS_ENV_STATE]])
-        out[OVERVIEW_KEY] = overview.draw(state, out.get(F.OBS_GOAL))
+    if overview is not None:
+        out[OVERVIEW_KEY] = overview
     return out
 
 
@@ -125,7 +126,7 @@ def sim_settings(suite: str, env_kwargs: dict[str, Any] | None = None, **_: Any)
         height, width = kwargs.get("image_size", (128, 128))
         for cam in kwargs.get("cameras", ("side",)):
             features[f"{OBS_IMAGES}.{cam}"] = (int(height), int(width), 3)
-    else:
+    if kwargs.get("overview"):
         from lerobot_play.envs.playroom import overview
 
         features[OVERVIEW_KEY] = (overview.HEIGHT, overview.WIDTH, 3)
