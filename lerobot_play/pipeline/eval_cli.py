@@ -24,6 +24,11 @@ runs LeRobot's own ``lerobot_eval.main()`` (same parser, env/policy factories, p
   when it claimed none), with ``overall.eval_s`` the seconds spent in them. ``lerobot-play eval --shards=N``
   starts its shards this way.
 
+- a Playroom eval (``--env.type=playroom``) that renders no video leaves the overview map out of the
+  observations (``--env.overview=false`` unless the command sets it): the map only feeds the videos, and
+  drawing it and converting it to float cost a third of an LMP eval's time on a CPU. The results are the
+  same either way.
+
 After each task it prints one line ``eval_cli: task done: <task_group> <successes>/<episodes>``
 (:data:`TASK_DONE`), which the sharded eval reads from the shards' logs to show progress.
 """
@@ -40,6 +45,8 @@ RENDER_FLAG = "--render_episodes="
 CLAIM_FLAG = "--claim_dir="
 """Our two flags; every other argument goes to ``lerobot-eval`` unchanged."""
 OUTPUT_DIR_FLAG = "--output_dir="
+OVERVIEW_FLAG = "--env.overview="
+PLAYROOM_FLAG = "--env.type=playroom"
 TASK_DONE = "eval_cli: task done:"
 """Start of the line printed after each task: ``<TASK_DONE> <task_group> <successes>/<episodes>``."""
 CLAIM_SEPARATOR = "__"
@@ -76,6 +83,27 @@ def split_args(argv: list[str]) -> EvalArgs:
         else:
             rest.append(arg)
     return EvalArgs(render, claim_dir, rest)
+
+
+def overview_flag(render_episodes: int, rest: list[str]) -> list[str]:
+    """The lerobot-eval flags with ``--env.overview=false`` added for a Playroom eval that renders no video
+    and does not choose itself.
+
+    Raises:
+        ValueError: for videos asked of a Playroom without its overview map (``--env.overview=false`` with
+            ``--render_episodes`` > 0): a state-only Playroom has no other image to render.
+    """
+    chosen = [arg[len(OVERVIEW_FLAG) :] for arg in rest if arg.startswith(OVERVIEW_FLAG)]
+    if PLAYROOM_FLAG not in rest:
+        return rest
+    if not chosen:
+        return [*rest, f"{OVERVIEW_FLAG}false"] if render_episodes == 0 else rest
+    if render_episodes > 0 and chosen[-1].lower() == "false":
+        raise ValueError(
+            f"--env.overview={chosen[-1]}: --render_episodes={render_episodes} renders videos from the "
+            "overview map; drop --env.overview=false or set --render_episodes=0"
+        )
+    return rest
 
 
 def claim_path(claim_dir: Path, task_group: str, task_id: int) -> Path:
@@ -154,6 +182,7 @@ def main(argv: list[str] | None = None) -> None:
     from lerobot.scripts import lerobot_eval
 
     render, claim_dir, rest = split_args(list(sys.argv[1:] if argv is None else argv))
+    rest = overview_flag(render, rest)
     stock, stock_run_one = lerobot_eval.eval_policy_all, lerobot_eval.run_one
     run_all = stock if claim_dir is None else claimed_tasks(stock, claim_dir)
 
