@@ -74,6 +74,36 @@ def test_gcbc_restarts_its_decoder_state_every_n_calls(tiny_policy):
 
 
 @pytest.mark.parametrize("policy_type", POLICY_TYPES)
+def test_the_goal_encoding_cache_changes_no_action(tiny_policy, policy_type):
+    """Actions with the goal encoded once per goal equal those with it encoded at every call, over a goal
+    that changes for one env mid-rollout (a chain's next subgoal) and a reset."""
+    policy = tiny_policy(policy_type, replan_every=5).eval()
+    goals = _obs(seed=1)[OBS_GOAL]
+    moved = goals.clone()
+    moved[1] += 0.5
+
+    def rollout(clear_every_call: bool) -> list[torch.Tensor]:
+        torch.manual_seed(0)
+        policy.reset()
+        actions = []
+        for t in range(12):
+            if t == 9:
+                policy.reset()
+            if clear_every_call:
+                policy._goal_input.clear()
+            obs = {**_obs(seed=10 + t), OBS_GOAL: (moved if 4 <= t < 9 else goals).clone()}
+            actions.append(policy.select_action(obs))
+        return actions
+
+    for cached, fresh in zip(rollout(False), rollout(True), strict=True):
+        assert torch.equal(cached, fresh)
+    policy.reset()
+    policy.select_action(_obs())
+    with pytest.raises(KeyError, match="observation.goal"):  # a batch without a goal still fails clearly
+        policy.select_action({k: v for k, v in _obs().items() if k != OBS_GOAL})
+
+
+@pytest.mark.parametrize("policy_type", POLICY_TYPES)
 def test_tiny_policy_overfits_a_tiny_dataset(tiny_policy, goal_dataset_meta, policy_type):
     from lerobot.datasets import LeRobotDataset
     from lerobot.policies.factory import make_pre_post_processors

@@ -5,7 +5,7 @@
   hindsight-relabelled :class:`TrainingWindows`: a random 32-64-step window starting at each sampled
   frame, and the state at its last *real* step as its goal.
 - :func:`state_input` / :func:`goal_input`: the (B[, T], 19) state and (B, G) goal tensors of a batch,
-  with shape checks that name the key.
+  with shape checks that name the key; :class:`GoalInputCache` encodes an eval's goal once per goal.
 - :class:`GoalConditionedDecoder`: pi(a_t | s_t, s_g[, z]), a recurrent core (shared with Play-BC) over
   ``[s_t, s_g, z]`` and the shared mixture-of-discretized-logistics head. GCBC is this decoder with
   ``latent_dim = 0``.
@@ -106,6 +106,35 @@ def goal_input(config: GoalConditionedConfig, batch: dict[str, Tensor]) -> Tenso
         raise ValueError(f"{OBS_GOAL!r} has shape {tuple(goal.shape)}; expected (B, {config.state_dim})")
     x = encode_input(goal.float(), config.state_encoding, config.input_clip)  # (B, S)
     return goal_from_input(x, config.goal_space, config.state_encoding)  # (B, G)
+
+
+class GoalInputCache:
+    """:func:`goal_input` of the last batch, computed again only when the raw goal changes.
+
+    An episode's goal is fixed (a chain's changes at each subgoal), so the policies encode it once per goal
+    instead of at every step: the same numbers (the same function of the same tensor), for half the
+    encoding work of an eval step. :meth:`clear` at each rollout start.
+    """
+
+    def __init__(self) -> None:
+        self._raw: Tensor | None = None  # (B, 19) the goal as the preprocessor left it
+        self._encoded: Tensor | None = None  # (B, G)
+
+    def clear(self) -> None:
+        self._raw = self._encoded = None
+
+    def __call__(self, config: GoalConditionedConfig, batch: dict[str, Tensor]) -> Tensor:
+        raw = batch.get(OBS_GOAL)
+        cached, encoded = self._raw, self._encoded
+        if raw is not None and cached is not None and encoded is not None and _same(raw, cached):
+            return encoded
+        encoded = goal_input(config, batch)  # raises for a missing or misshapen goal
+        self._raw, self._encoded = raw.clone(), encoded
+        return encoded
+
+
+def _same(a: Tensor, b: Tensor) -> bool:
+    return a.shape == b.shape and a.dtype == b.dtype and a.device == b.device and torch.equal(a, b)
 
 
 def windows_from_batch(config: GoalConditionedConfig, batch: dict[str, Tensor]) -> TrainingWindows:

@@ -17,9 +17,9 @@ from lerobot_play.datasets.features import ACTION
 from lerobot_play.policies.common.config_type import check_config_type
 from lerobot_play.policies.common.goal_policy import (
     GoalConditionedDecoder,
+    GoalInputCache,
     GoalWindowSource,
     TrainingWindows,
-    goal_input,
     masked_action_nll,
     state_input,
     windows_from_batch,
@@ -60,6 +60,7 @@ class GCBCPolicy(PreTrainedPolicy):
         if self._source is not None:
             fit_state_delta(self.decoder.delta, self._source.table, config.state_keys, config.encode_states)
         self._previous = PreviousState()
+        self._goal_input = GoalInputCache()
         self.reset()
 
     @property
@@ -79,6 +80,7 @@ class GCBCPolicy(PreTrainedPolicy):
         self._rnn_state: RecurrentState | None = None
         self._steps_since_restart = 0
         self._previous.reset()
+        self._goal_input.clear()
 
     @torch.no_grad()
     def select_action(self, batch: dict[str, Tensor], **kwargs: Any) -> Tensor:
@@ -89,7 +91,7 @@ class GCBCPolicy(PreTrainedPolicy):
                 ``observation.goal`` (B, 19), normalized by the preprocessor; other keys are ignored.
         """
         state = state_input(self.config, batch, window=False).to(self.device)  # (B, 19)
-        goal = goal_input(self.config, batch).to(self.device)  # (B, G)
+        goal = self._goal_input(self.config, batch).to(self.device)  # (B, G)
         if self._rnn_state is not None and self._rnn_state[0].shape[1] != state.shape[0]:
             raise ValueError(
                 f"batch size changed from {self._rnn_state[0].shape[1]} to {state.shape[0]} envs without a "

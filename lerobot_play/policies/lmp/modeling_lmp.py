@@ -30,9 +30,9 @@ from lerobot_play.policies.common.config_type import check_config_type
 from lerobot_play.policies.common.discretized_logistic import DiscretizedLogisticMixture
 from lerobot_play.policies.common.goal_policy import (
     GoalConditionedDecoder,
+    GoalInputCache,
     GoalWindowSource,
     TrainingWindows,
-    goal_input,
     masked_action_nll,
     state_input,
     windows_from_batch,
@@ -89,6 +89,7 @@ class LMPPolicy(PreTrainedPolicy):
                 self.model.decoder.delta, self._source.table, config.state_keys, config.encode_states
             )
         self._previous = PreviousState()
+        self._goal_input = GoalInputCache()
         self.reset()
 
     @property
@@ -106,6 +107,7 @@ class LMPPolicy(PreTrainedPolicy):
         self._plan_goal: Tensor | None = None  # (B, G) goal of the last call
         self._steps_since_plan = 0
         self._previous.reset()
+        self._goal_input.clear()
 
     def _replan_where_goal_changed(self, state: Tensor, goal: Tensor) -> None:
         """Envs whose goal differs from the last call's (a chain moved on to its next subgoal) get a fresh
@@ -138,7 +140,7 @@ class LMPPolicy(PreTrainedPolicy):
         """
         device = self.model.device
         state = state_input(self.config, batch, window=False).to(device)  # (B, 19)
-        goal = goal_input(self.config, batch).to(device)  # (B, G)
+        goal = self._goal_input(self.config, batch).to(device)  # (B, G)
         if self._plan is not None and self._plan.shape[0] != state.shape[0]:
             raise ValueError(
                 f"batch size changed from {self._plan.shape[0]} to {state.shape[0]} envs without a reset(); "
