@@ -5,7 +5,9 @@ The same episodes (``--tasks`` x ``--episodes`` of the neutral suite, ``--batch_
 steps each unless the policy succeeds first, ``--seed=1000``), measured in one run:
 
 1. constant: LeRobot's own vector envs (``make_env``, in this process) stepped with the zero action, no
-   policy: the env's cost, overview map included;
+   policy: the env's cost. Both sides leave the overview map out (``--env.overview=false``, what
+   ``lerobot-play eval`` and the pipeline do when they render no video); ``--overview`` draws it on both
+   sides instead (a stock ``lerobot-eval`` with videos);
 2. one process: ``python -m lerobot_play.pipeline.eval_cli`` (stock ``lerobot_eval.main()``) of an LMP of the
    CPU size (``configs/train_lmp_cpu.json`` with the pipeline's LMP overrides, trained for
    ``--train_steps`` on a short recording: the cost per step does not depend on how well it acts). Timed
@@ -29,7 +31,7 @@ for both, so each side pays its process start-up). LeRobot's async envs (``--eva
 ``--async_envs``, as an extra line that is not part of the ratio.
 
     .venv/bin/python benchmarks/eval_throughput.py [--tasks=all] [--episodes=20] [--batch_size=10] [--async_envs]
-        [--policy_path=results/goal_recipe/lmp_cpu/pretrained_model] [--no_ceiling]
+        [--policy_path=results/goal_recipe/lmp_cpu/pretrained_model] [--no_ceiling] [--overview]
 """
 
 from __future__ import annotations
@@ -102,32 +104,32 @@ def _step_constant(envs: dict, episodes: int, batch_size: int) -> int:
     return steps
 
 
-def _make_envs(tasks: str, batch_size: int) -> dict:
+def _make_envs(tasks: str, batch_size: int, overview: bool) -> dict:
     from lerobot.envs.factory import make_env
 
     import lerobot_play  # noqa: F401
     from lerobot_play.envs.playroom.config import PlayroomEnvConfig
 
-    return make_env(PlayroomEnvConfig(task=tasks), n_envs=batch_size)
+    return make_env(PlayroomEnvConfig(task=tasks, overview=overview), n_envs=batch_size)
 
 
-def constant_seconds(tasks: str, episodes: int, batch_size: int) -> tuple[float, int]:
+def constant_seconds(tasks: str, episodes: int, batch_size: int, overview: bool) -> tuple[float, int]:
     """Wall time and env steps of the episodes stepped with the zero action in LeRobot's vector envs."""
-    envs = _make_envs(tasks, batch_size)
+    envs = _make_envs(tasks, batch_size, overview)
     start = time.perf_counter()
     steps = _step_constant(envs, episodes, batch_size)
     return time.perf_counter() - start, steps
 
 
-def _ceiling_worker(tasks: str, episodes: int, batch_size: int, barrier, results) -> None:
-    envs = _make_envs(tasks, batch_size)  # built before the barrier: only the stepping is timed
+def _ceiling_worker(tasks: str, episodes: int, batch_size: int, overview: bool, barrier, results) -> None:
+    envs = _make_envs(tasks, batch_size, overview)  # built before the barrier: only the stepping is timed
     barrier.wait()
     start = time.perf_counter()
     _step_constant(envs, episodes, batch_size)
     results.put(time.perf_counter() - start)
 
 
-def parallel_ceiling(tasks: str, episodes: int, batch_size: int) -> tuple[float, float]:
+def parallel_ceiling(tasks: str, episodes: int, batch_size: int, overview: bool) -> tuple[float, float]:
     """The constant-action episodes in one process, then split over 2 processes that start stepping together
     (each task's envs built before the start): (one-process s, 2-process s). Their ratio is what two
     processes of pure env work gain on this machine, the bound of a 2-shard eval's speedup."""
@@ -141,7 +143,9 @@ def parallel_ceiling(tasks: str, episodes: int, batch_size: int) -> tuple[float,
     for groups in ([names], [names[0::2], names[1::2]]):
         barrier, results = ctx.Barrier(len(groups)), ctx.Queue()
         procs = [
-            ctx.Process(target=_ceiling_worker, args=(",".join(g), episodes, batch_size, barrier, results))
+            ctx.Process(
+                target=_ceiling_worker, args=(",".join(g), episodes, batch_size, overview, barrier, results)
+            )
             for g in groups
         ]
         for p in procs:
@@ -153,8 +157,11 @@ def parallel_ceiling(tasks: str, episodes: int, batch_size: int) -> tuple[float,
     return seconds[0], seconds[1]
 
 
-def _eval_flags(checkpoint: Path, out: Path, tasks: str, episodes: int, batch: int, async_envs: bool):
+def _eval_flags(
+    checkpoint: Path, out: Path, tasks: str, episodes: int, batch: int, overview: bool, async_envs: bool
+):
     return [
+        f"--env.overview={str(overview).lower()}",
         "--render_episodes=0",
         f"--policy.path={checkpoint}",
         "--env.type=playroom",
@@ -192,12 +199,18 @@ def main() -> None:
     )
     parser.add_argument("--async_envs", action="store_true", help="also time LeRobot's async envs")
     parser.add_argument(
+        "--overview",
+        action="store_true",
+        help="draw the overview map on both sides (--env.overview=true, what an eval with videos pays), "
+        "instead of leaving it out as lerobot-play's evals without videos do",
+    )
+    parser.add_argument(
         "--no_ceiling",
         action="store_true",
         help="skip the 2-process constant-action bound (parallel_ceiling)",
     )
     args = parser.parse_args()
-    sizes = (args.tasks, args.episodes, args.batch_size)
+    sizes = (args.tasks, args.episodes, args.batch_size, args.overview)
     python = [str(BIN / "python"), "-m"]
     with tempfile.TemporaryDirectory(prefix="eval_throughput_") as tmp:
         work = Path(tmp)
@@ -215,7 +228,8 @@ def main() -> None:
         sys.exit("the sharded eval's per-task results differ from the one-process eval's")
     n, eval_s = one["overall"]["n_episodes"], float(one["overall"]["eval_s"])
     print(
-        f"{n} episodes, {steps} env steps with the constant action; cpus={os.cpu_count()} load={os.getloadavg()[0]:.1f}"
+        f"{n} episodes, {steps} env steps with the constant action; overview map {'on' if args.overview else 'off'}; "
+        f"cpus={os.cpu_count()} load={os.getloadavg()[0]:.1f}"
     )
     print(f"constant action        : {const_s:7.1f} s ({steps / const_s:,.0f} env steps/s)")
     print(f"one process, rollouts  : {eval_s:7.1f} s (overall.eval_s)")
