@@ -1,8 +1,8 @@
 """Run the stage graph: skip complete stages, resume interrupted ones, run the rest (``jobs`` at a time).
 
 One progress view across stages: a line per stage start/finish with ``[done/N]``, the elapsed time and
-an ETA (the measured-cost estimates of the remaining stages, rescaled by how the finished ones compared
-with their estimates).
+an ETA: the runner's own schedule of the remaining stages (:mod:`~lerobot_play.pipeline.schedule`) on the
+measured-cost estimates, each rescaled by how the finished stages of its group compared with theirs.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from pathlib import Path
 from lerobot_play.pipeline import executors
 from lerobot_play.pipeline.config import PipelineConfig
 from lerobot_play.pipeline.costs import estimate_s
+from lerobot_play.pipeline.schedule import critical_path_s, makespan_s
 from lerobot_play.pipeline.stages import Condition, Stage
 from lerobot_play.pipeline.state import Decision, clear_output, decide, mark_complete, mark_started
 
@@ -110,24 +111,35 @@ class Runner:
         self.lock = threading.Lock()
         self.finished: list[str] = []
         self.actual: dict[str, float] = {}
+        self.started: dict[str, float] = {}  # running or finished stage -> its start (monotonic)
         self.start = time.monotonic()
         self.decisions: dict[str, Decision] = {}
         self.priority = self._critical_path()
 
     def _critical_path(self) -> dict[str, float]:
         """Estimated seconds from each stage's start to the end of its longest chain of dependents."""
-        longest: dict[str, float] = {}
-        for stage in reversed(self.stages):
-            after = [longest[s.name] for s in self.stages if stage.name in s.deps]
-            longest[stage.name] = self.estimates[stage.name] + max(after, default=0.0)
-        return longest
+        return critical_path_s(self.stages, self.estimates)
+
+    def rescaled_estimates(self) -> dict[str, float]:
+        """Each stage's estimate times the measured/estimated ratio of the finished stages of its group
+        (all finished stages where none of its group has run yet; 1 before any has)."""
+        ran = [n for n in self.actual if self.estimates[n] > 0]
+        overall = sum(self.actual[n] for n in ran) / sum(self.estimates[n] for n in ran) if ran else 1.0
+        ratios: dict[str, float] = {}
+        for group in {self.by_name[n].group for n in ran}:
+            names = [n for n in ran if self.by_name[n].group == group]
+            ratios[group] = sum(self.actual[n] for n in names) / sum(self.estimates[n] for n in names)
+        return {s.name: self.estimates[s.name] * ratios.get(s.group, overall) for s in self.stages}
 
     def eta_s(self) -> float:
-        """Remaining estimated time, rescaled by the measured/estimated ratio of the stages run so far."""
-        ran = [n for n in self.actual if self.estimates[n] > 0]
-        ratio = sum(self.actual[n] for n in ran) / sum(self.estimates[n] for n in ran) if ran else 1.0
-        left = [n for n in self.by_name if n not in self.finished]
-        return ratio * sum(self.estimates[n] for n in left) / min(self.cfg.jobs, max(1, len(left)))
+        """Seconds left: the runner's schedule of the unfinished stages on the rescaled estimates, the
+        running ones holding their slots for what is left of theirs."""
+        durations = self.rescaled_estimates()
+        now = time.monotonic()
+        running = {
+            n: max(0.0, durations[n] - (now - t0)) for n, t0 in self.started.items() if n not in self.finished
+        }
+        return makespan_s(self.stages, durations, self.cfg.jobs, self.priority, self.finished, running)
 
     def _progress(self, text: str) -> None:
         with self.lock:
@@ -137,6 +149,8 @@ class Runner:
 
     def _execute(self, stage: Stage, decision: Decision) -> float:
         t0 = time.monotonic()
+        with self.lock:
+            self.started[stage.name] = t0
         self._progress(
             f"{stage.name}: start ({decision.value}, ~{_fmt(self.estimates[stage.name])})\n  $ "
             + shlex.join(stage.command)

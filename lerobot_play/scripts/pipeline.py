@@ -57,6 +57,7 @@ def run(cfg, say=print):
 
     from lerobot_play.pipeline.costs import estimate_s
     from lerobot_play.pipeline.runner import Runner, _fmt, plan_decisions
+    from lerobot_play.pipeline.schedule import makespan_s
     from lerobot_play.pipeline.stages import build_stages
 
     out = Path(cfg.output_dir).resolve()
@@ -71,10 +72,13 @@ def run(cfg, say=print):
     script += [f"# {s.name} ({s.kind})\n{shlex.join(s.command)}" for s in stages]
     (out / COMMANDS_FILE).write_text("\n".join(script) + "\n")
     decisions = plan_decisions(stages, out, cfg.force)
-    total = sum(runner.estimates[s.name] for s in stages if decisions[s.name].value != "skip")
+    skipped = [s.name for s in stages if decisions[s.name].value == "skip"]
+    total = sum(runner.estimates[s.name] for s in stages if s.name not in skipped)
+    wall = makespan_s(stages, runner.estimates, cfg.jobs, runner.priority, done=skipped)
     say(
         f"pipeline {cfg.name!r}: {len(stages)} stages, {len(conditions)} conditions x {len(cfg.lmp.seeds)} seed(s) "
-        f"-> {out}; expected {_fmt(total / cfg.jobs)}-{_fmt(total)} ({cfg.jobs} job(s)); commands: {out / COMMANDS_FILE}"
+        f"-> {out}; expected {_fmt(wall)} on {cfg.jobs} job(s) ({_fmt(total)} of stage time); "
+        f"commands: {out / COMMANDS_FILE}"
     )
     if cfg.dry_run:
         for s in stages:

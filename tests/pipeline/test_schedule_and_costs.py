@@ -1,5 +1,6 @@
-"""The runner starts the ready stage with the longest chain ahead of it first; estimates count Play-BC layers,
-the float32 fallback of bfloat16 configs and a lone Play-BC's second torch thread."""
+"""The runner starts the ready stage with the longest chain ahead of it first, and the plan and the ETA are
+that schedule simulated (each group rescaled by its finished stages); estimates count Play-BC layers, the
+float32 fallback of bfloat16 configs and a lone Play-BC's second torch thread."""
 
 from dataclasses import replace
 from pathlib import Path
@@ -9,7 +10,8 @@ import pytest
 from lerobot_play.pipeline import costs
 from lerobot_play.pipeline.costs import CLI_STARTUP_S, FLOAT32_FALLBACK_FACTOR, TWO_THREAD_SPEEDUP, estimate_s
 from lerobot_play.pipeline.runner import Runner
-from lerobot_play.pipeline.stages import build_stages
+from lerobot_play.pipeline.schedule import critical_path_s, makespan_s
+from lerobot_play.pipeline.stages import Stage, build_stages
 from lerobot_play.policies.common import precision
 from lerobot_play.scripts.pipeline import parse
 
@@ -127,3 +129,53 @@ def test_the_cpu_lmp_is_planned_at_its_measured_mlp_step_cost(tmp_path):
     assert estimate_s("train_lmp", cfg, command) == pytest.approx(CLI_STARTUP_S + cfg.lmp.steps * step)
     rnn = replace(cfg, lmp=replace(cfg.lmp, overrides=[*cfg.lmp.overrides, "--policy.decoder_type=rnn"]))
     assert estimate_s("train_lmp", rnn, command) > estimate_s("train_lmp", cfg, command)  # 2x256 LSTM
+
+
+def _stage(name: str, deps=(), group: str = "g") -> Stage:
+    return Stage(name=name, kind="command", output=Path(name), deps=list(deps), command=[], group=group)
+
+
+def test_the_plan_is_the_runners_schedule_not_the_stage_time_over_the_jobs():
+    # a 10 s chain a -> b -> c beside three 2 s stages: 2 jobs cannot beat the chain
+    stages = [_stage("a"), _stage("b", ["a"]), _stage("c", ["b"]), _stage("x"), _stage("y"), _stage("z")]
+    durations = {"a": 4.0, "b": 3.0, "c": 3.0, "x": 2.0, "y": 2.0, "z": 2.0}
+    priority = critical_path_s(stages, durations)
+    assert priority["a"] == 10.0 and priority["b"] == 6.0
+    assert makespan_s(stages, durations, 1, priority) == 16.0  # one job: the sum
+    assert makespan_s(stages, durations, 2, priority) == 10.0  # sum / jobs would say 8
+    # longest chain first matters: started last, the chain would end at 2 + 10 = 12 on 2 jobs
+    backwards = {n: -p for n, p in priority.items()}
+    assert makespan_s(stages, durations, 2, backwards) == 12.0
+
+
+def test_running_stages_hold_their_slots_and_finished_ones_are_not_rerun():
+    stages = [_stage("a"), _stage("b", ["a"]), _stage("c")]
+    durations = {"a": 5.0, "b": 1.0, "c": 2.0}
+    priority = critical_path_s(stages, durations)
+    assert makespan_s(stages, durations, 1, priority, done=["a"], running={"c": 0.5}) == 1.5
+    assert makespan_s(stages, durations, 1, priority, done=["a", "b", "c"]) == 0.0
+    with pytest.raises(ValueError, match=r"stages \['b'\] wait on deps"):
+        makespan_s([_stage("b", ["gone"])], {"b": 1.0}, 1, {"b": 1.0})
+    with pytest.raises(ValueError, match="jobs: expected >= 1, got 0"):
+        makespan_s(stages, durations, 0, priority)
+
+
+def test_the_eta_rescales_each_group_by_its_own_finished_stages(tmp_path):
+    cfg = _sweep_config(tmp_path, jobs=2)
+    stages, conditions = build_stages(cfg, tmp_path)
+    runner = Runner(cfg, tmp_path, stages, conditions, say=lambda *_: None)
+    est = runner.estimates
+    runner.finished += ["record", "train_lmp_human_seed0"]
+    runner.actual.update(
+        {"record": 2 * est["record"], "train_lmp_human_seed0": 0.25 * est["train_lmp_human_seed0"]}
+    )
+    scaled = runner.rescaled_estimates()
+    assert scaled["train_lmp_human_seed1"] == pytest.approx(0.25 * est["train_lmp_human_seed1"])
+    overall = (runner.actual["record"] + runner.actual["train_lmp_human_seed0"]) / (
+        est["record"] + est["train_lmp_human_seed0"]
+    )
+    assert scaled["train_play_bc"] == pytest.approx(overall * est["train_play_bc"])  # no Play-BC has run
+    unfinished = [s for s in stages if s.name not in runner.finished]
+    eta = runner.eta_s()
+    assert eta == pytest.approx(makespan_s(stages, scaled, 2, runner.priority, runner.finished))
+    assert eta < sum(scaled[s.name] for s in unfinished)
