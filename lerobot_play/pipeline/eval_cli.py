@@ -47,6 +47,7 @@ CLAIM_FLAG = "--claim_dir="
 OUTPUT_DIR_FLAG = "--output_dir="
 OVERVIEW_FLAG = "--env.overview="
 PLAYROOM_FLAG = "--env.type=playroom"
+OBS_TYPE_FLAG = "--env.obs_type="
 TASK_DONE = "eval_cli: task done:"
 """Start of the line printed after each task: ``<TASK_DONE> <task_group> <successes>/<episodes>``."""
 CLAIM_SEPARATOR = "__"
@@ -90,15 +91,18 @@ def overview_flag(render_episodes: int, rest: list[str]) -> list[str]:
     and does not choose itself.
 
     Raises:
-        ValueError: for videos asked of a Playroom without its overview map (``--env.overview=false`` with
-            ``--render_episodes`` > 0): a state-only Playroom has no other image to render.
+        ValueError: for videos asked of a state-observation Playroom without its overview map
+            (``--env.overview=false`` with ``--render_episodes`` > 0): it has no other image to render (the
+            ``pixels_*`` obs types render their camera).
     """
     chosen = [arg[len(OVERVIEW_FLAG) :] for arg in rest if arg.startswith(OVERVIEW_FLAG)]
     if PLAYROOM_FLAG not in rest:
         return rest
     if not chosen:
         return [*rest, f"{OVERVIEW_FLAG}false"] if render_episodes == 0 else rest
-    if render_episodes > 0 and chosen[-1].lower() == "false":
+    obs_type = [arg[len(OBS_TYPE_FLAG) :] for arg in rest if arg.startswith(OBS_TYPE_FLAG)]
+    cameras = bool(obs_type) and obs_type[-1].startswith("pixels")  # videos from the cameras instead
+    if render_episodes > 0 and chosen[-1].lower() == "false" and not cameras:
         raise ValueError(
             f"--env.overview={chosen[-1]}: --render_episodes={render_episodes} renders videos from the "
             "overview map; drop --env.overview=false or set --render_episodes=0"

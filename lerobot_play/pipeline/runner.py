@@ -122,8 +122,11 @@ class Runner:
 
     def rescaled_estimates(self) -> dict[str, float]:
         """Each stage's estimate times the measured/estimated ratio of the finished stages of its group
-        (all finished stages where none of its group has run yet; 1 before any has)."""
-        ran = [n for n in self.actual if self.estimates[n] > 0]
+        (all finished stages where none of its group has run yet; 1 before any has). Resumed stages do not
+        count. Call under ``self.lock`` while the runner runs."""
+        # a resumed stage's time is only what was left of it: it says nothing of its group's speed
+        resumed = [n for n, d in self.decisions.items() if d is Decision.RESUME]
+        ran = [n for n in self.actual if self.estimates[n] > 0 and n not in resumed]
         overall = sum(self.actual[n] for n in ran) / sum(self.estimates[n] for n in ran) if ran else 1.0
         ratios: dict[str, float] = {}
         for group in {self.by_name[n].group for n in ran}:
@@ -133,7 +136,8 @@ class Runner:
 
     def eta_s(self) -> float:
         """Seconds left: the runner's schedule of the unfinished stages on the rescaled estimates, the
-        running ones holding their slots for what is left of theirs."""
+        running ones holding their slots for what is left of theirs. Call under ``self.lock`` while the
+        runner runs."""
         durations = self.rescaled_estimates()
         now = time.monotonic()
         running = {

@@ -62,7 +62,8 @@ def makespan_s(
             ends[stage.name] = now + durations[stage.name]
         if not ends:
             raise ValueError(f"stages {[s.name for s in pending]} wait on deps that never finish")
-        name = min(ends, key=ends.__getitem__)
-        now = ends.pop(name)
-        finished.add(name)
+        now = min(ends.values())
+        for name in [n for n, end in ends.items() if end == now]:  # as the runner takes all done at once
+            del ends[name]
+            finished.add(name)
     return now

@@ -22,3 +22,5 @@ def test_videos_and_chosen_settings_keep_the_flags():
 def test_videos_without_the_map_are_refused():
     with pytest.raises(ValueError, match=r"--env.overview=false: --render_episodes=3"):
         overview_flag(3, [*PLAYROOM, "--env.overview=false"])
+    camera = [*PLAYROOM, "--env.obs_type=pixels_state", "--env.overview=false"]
+    assert overview_flag(3, camera) == camera  # its videos come from the camera

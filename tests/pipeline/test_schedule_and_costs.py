@@ -12,6 +12,7 @@ from lerobot_play.pipeline.costs import CLI_STARTUP_S, FLOAT32_FALLBACK_FACTOR, 
 from lerobot_play.pipeline.runner import Runner
 from lerobot_play.pipeline.schedule import critical_path_s, makespan_s
 from lerobot_play.pipeline.stages import Stage, build_stages
+from lerobot_play.pipeline.state import Decision
 from lerobot_play.policies.common import precision
 from lerobot_play.scripts.pipeline import parse
 
@@ -179,3 +180,29 @@ def test_the_eta_rescales_each_group_by_its_own_finished_stages(tmp_path):
     eta = runner.eta_s()
     assert eta == pytest.approx(makespan_s(stages, scaled, 2, runner.priority, runner.finished))
     assert eta < sum(scaled[s.name] for s in unfinished)
+
+
+def test_stages_that_end_together_free_their_slots_together():
+    # s0 and s2 end at 3 s together (s1 at 3 s too): the runner picks from all their dependents at once
+    stages = [
+        _stage("s0"),
+        _stage("s1", ["s0"]),
+        _stage("s2"),
+        _stage("s3", ["s0", "s2"]),
+        _stage("s4", ["s1"]),
+        _stage("s5", ["s1"]),
+        _stage("s6", ["s3", "s4"]),
+    ]
+    durations = {"s0": 2.0, "s1": 1.0, "s2": 3.0, "s3": 1.0, "s4": 3.0, "s5": 3.0, "s6": 1.0}
+    assert makespan_s(stages, durations, 2, critical_path_s(stages, durations)) == 8.0
+
+
+def test_a_resumed_stage_does_not_rescale_its_group(tmp_path):
+    cfg = _sweep_config(tmp_path, jobs=2)
+    stages, conditions = build_stages(cfg, tmp_path)
+    runner = Runner(cfg, tmp_path, stages, conditions, say=lambda *_: None)
+    est = runner.estimates
+    runner.decisions = {"train_lmp_human_seed0": Decision.RESUME}
+    runner.finished.append("train_lmp_human_seed0")
+    runner.actual["train_lmp_human_seed0"] = 0.05 * est["train_lmp_human_seed0"]  # only its last minutes
+    assert runner.rescaled_estimates()["train_lmp_human_seed1"] == est["train_lmp_human_seed1"]

@@ -143,7 +143,9 @@ class PlayroomEnvConfig(EnvConfig):
             state, from which ``lerobot-eval`` renders its videos (the ``pixels_*`` obs types have their
             cameras instead). ``false`` leaves it out for an eval that renders no video (``lerobot-play
             eval`` does so by default): about 0.1 ms less per env step, and no 96 x 128 image for LeRobot
-            to convert to float every step. No policy reads it.
+            to convert to float every step. No policy reads it. A stock ``lerobot-eval`` renders 10 episodes
+            per task unless ``--eval.recording=true``, so with ``false`` it stops at its first rendered
+            step ("This environment exposes no RGB observation").
     """
 
     task: str | None = "all"
