@@ -20,6 +20,12 @@ CPU = Path(__file__).resolve().parents[2] / "configs" / "pipeline" / "cpu.json"
 TRAIN_STAGES = (("train_play_bc", "train_play_bc"), ("train_lmp", "train_lmp_human_seed0"))
 
 
+@pytest.fixture(autouse=True)
+def _reference_machine(monkeypatch):
+    """Plans as on the cost tables' machine, whatever this one's env step costs."""
+    monkeypatch.setattr(costs, "env_speed_factor", lambda: 1.0)
+
+
 def _sweep_config(out: Path, jobs: int):
     cfg = parse([f"--config_path={CPU}", f"--output_dir={out}", "--play_bc.capacities=[1x256]"])
     return replace(cfg, jobs=jobs)
@@ -66,12 +72,10 @@ def test_training_estimates_count_the_float32_fallback(tmp_path, monkeypatch, su
     bf16 = {g: estimate_s(g, cfg, stages[n].command) for g, n in TRAIN_STAGES}
     monkeypatch.setattr(precision, "autocast_supported", lambda device, dtype: supported)
     now = {g: estimate_s(g, cfg, stages[n].command) for g, n in TRAIN_STAGES}
-    # Play-BC's recurrent cost pays the fallback; the CPU LMP's MLP decoder cost is measured in float32
-    factor = 1.0 if supported else FLOAT32_FALLBACK_FACTOR["play_bc"]
-    assert now["train_play_bc"] - CLI_STARTUP_S == pytest.approx(
-        (bf16["train_play_bc"] - CLI_STARTUP_S) * factor
-    )
-    assert now["train_lmp"] == pytest.approx(bf16["train_lmp"])
+    # each pays its measured fallback: Play-BC's recurrent one, the CPU LMP's MLP decoder its own
+    for group, key in (("train_play_bc", "play_bc"), ("train_lmp", "lmp_mlp")):
+        factor = 1.0 if supported else FLOAT32_FALLBACK_FACTOR[key]
+        assert now[group] - CLI_STARTUP_S == pytest.approx((bf16[group] - CLI_STARTUP_S) * factor)
     rnn = replace(cfg, lmp=replace(cfg.lmp, overrides=[*cfg.lmp.overrides, "--policy.decoder_type=rnn"]))
     command = stages["train_lmp_human_seed0"].command
     monkeypatch.setattr(precision, "autocast_supported", lambda device, dtype: True)
@@ -206,3 +210,28 @@ def test_a_resumed_stage_does_not_rescale_its_group(tmp_path):
     runner.finished.append("train_lmp_human_seed0")
     runner.actual["train_lmp_human_seed0"] = 0.05 * est["train_lmp_human_seed0"]  # only its last minutes
     assert runner.rescaled_estimates()["train_lmp_human_seed1"] == est["train_lmp_human_seed1"]
+
+
+def test_env_bound_stages_scale_with_this_machines_env_step_and_training_does_not(tmp_path, monkeypatch):
+    cfg = _sweep_config(tmp_path, jobs=2)
+    stages = {s.name: s for s in build_stages(cfg, tmp_path)[0]}
+    names = {
+        "record": "record",
+        "cloned": "cloned_2h_60s",
+        "merge": "merge_human_cloned_2h_60s",
+        "eval": "eval_human_seed0_neutral",
+        "train_lmp": "train_lmp_human_seed0",
+    }
+    base = {g: estimate_s(g, cfg, stages[n].command) for g, n in names.items()}
+    monkeypatch.setattr(costs, "env_speed_factor", lambda: 2.0)
+    slow = {g: estimate_s(g, cfg, stages[n].command) for g, n in names.items()}
+    for group in ("record", "cloned", "merge", "eval"):  # start-up included: it is Python-bound too
+        assert slow[group] == pytest.approx(2 * base[group])
+    # training pays only the slower start-up
+    assert slow["train_lmp"] - base["train_lmp"] == pytest.approx(CLI_STARTUP_S)
+
+
+def test_the_env_probe_times_real_steps():
+    from lerobot_play.pipeline.box_speed import env_step_us
+
+    assert 20.0 < env_step_us(steps=20, reps=2) < 20_000.0  # microseconds per MuJoCo control step
