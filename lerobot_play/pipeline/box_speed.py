@@ -23,13 +23,15 @@ PROBE_REPS = 3
 def env_step_us(steps: int = PROBE_STEPS, reps: int = PROBE_REPS, seed: int = 0) -> float:
     """Mean over ``steps`` seeded uniform-random free-play steps of each step's fastest of ``reps`` runs (us)."""
     import numpy as np
+    from gymnasium import spaces
 
     from lerobot_play.envs.playroom.env import PlayroomEnv
 
     env = PlayroomEnv(max_episode_steps=steps + 1, terminate_on_success=False, overview=False)
-    actions = np.random.default_rng(seed).uniform(
-        env.action_space.low, env.action_space.high, size=(steps, env.action_space.shape[0])
-    )
+    box = env.action_space
+    if not isinstance(box, spaces.Box):
+        raise TypeError(f"PlayroomEnv.action_space: expected a Box, got {box!r}")
+    actions = np.random.default_rng(seed).uniform(box.low, box.high, size=(steps, *box.shape))
     best = np.full(steps, np.inf)
     clock = time.perf_counter
     for _ in range(reps):

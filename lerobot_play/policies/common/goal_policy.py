@@ -129,7 +129,7 @@ class GoalInputCache:
         if raw is not None and cached is not None and encoded is not None and _same(raw, cached):
             return encoded
         encoded = goal_input(config, batch)  # raises for a missing or misshapen goal
-        self._raw, self._encoded = raw.clone(), encoded
+        self._raw, self._encoded = (None if raw is None else raw.clone()), encoded
         return encoded
 
 
