@@ -27,7 +27,7 @@ import os
 import shutil
 from pathlib import Path
 
-from lerobot_play.datasets.owned_paths import OWNER_MARKER, is_owned, mark_owned, unmark
+from lerobot_play.datasets.owned_paths import OWNER_MARKER, is_owned, mark_owned, remove_owned, unmark
 
 _AT_FDCWD = -100
 _RENAME_EXCHANGE = 2
@@ -83,29 +83,35 @@ def swap_into_place(new: Path, target: Path) -> None:
         os.rename(new, target)  # atomic: target did not exist
         unmark(target)
         return
-    if exchange_dirs(new, target):
-        unmark(target)
-        shutil.rmtree(new)  # `new` now names the previous version, which this call just moved there
-        return
     old = fallback_dir(target)
     recover_interrupted_swap(target)  # a marked leftover goes; anything else at `old` stops us here
+    # The previous version is marked before it moves, so whatever a crash interrupts, the directory it
+    # leaves at `new` or `old` carries the marker and the next writer may delete it. A crash before the
+    # `unmark` below leaves the marker file in `target`: recover_interrupted_swap removes it.
+    mark_owned(target)
+    if exchange_dirs(new, target):
+        unmark(target)
+        remove_owned(new)  # `new` now names the previous version, which this call just moved there
+        return
     os.rename(target, old)  # window: target missing until the next rename (see recover_interrupted_swap)
-    mark_owned(old)
     os.rename(new, target)
     unmark(target)
-    shutil.rmtree(old)
+    remove_owned(old)
 
 
 def recover_interrupted_swap(target: Path) -> None:
     """Repair the non-atomic fallback of :func:`swap_into_place` after a crash between its renames.
 
     With ``target`` missing, the parked previous version is renamed back (nothing is deleted). With
-    ``target`` present, the parked copy is deleted only if it carries the ownership marker.
+    ``target`` present, the parked copy is deleted only if it carries the ownership marker, and a marker
+    left in ``target`` itself (a crash just before or after the exchange) is removed.
 
     Raises:
         FileExistsError: the fallback path exists beside ``target`` but is not marked as the writer's own.
     """
     old = fallback_dir(target)
+    if target.is_dir() and not target.is_symlink():
+        unmark(target)
     if not os.path.lexists(old):
         return
     if os.path.lexists(target):
@@ -114,7 +120,7 @@ def recover_interrupted_swap(target: Path) -> None:
                 f"{old} exists but has no {OWNER_MARKER} marker, so lerobot-play leaves it alone; if it is not "
                 f"yours to keep, remove it (rm -r '{old}') and run again. Nothing was changed."
             )
-        shutil.rmtree(old)
+        remove_owned(old)
     elif old.is_dir() and not old.is_symlink():
         os.rename(old, target)
         unmark(target)

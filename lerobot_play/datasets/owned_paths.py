@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import errno
 import fcntl
+import json
 import os
 import shutil
 import stat
@@ -41,6 +42,35 @@ def is_owned(directory: Path) -> bool:
     return directory.is_dir() and not directory.is_symlink() and marker.is_file() and not marker.is_symlink()
 
 
+def remove_owned(directory: Path) -> None:
+    """Delete the marked ``directory`` with its marker last, so a crash part-way leaves it still marked."""
+    for entry in directory.iterdir():
+        if entry.name == OWNER_MARKER:
+            continue
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry)
+        else:
+            entry.unlink()
+    unmark(directory)
+    directory.rmdir()
+
+
+def _is_fresh_dataset(directory: Path) -> bool:
+    """Whether ``directory`` holds only the ``meta/info.json`` of a LeRobot dataset with no episodes.
+
+    That is what a crash between ``LeRobotDataset.create`` and the writer's marker leaves; deleting it
+    loses no data.
+    """
+    info = directory / "meta" / "info.json"
+    files = [Path(root) / name for root, _, names in os.walk(directory) for name in names]
+    if files != [info] or directory.is_symlink() or info.is_symlink():
+        return False
+    try:
+        return json.loads(info.read_text()).get("total_episodes") == 0
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
 def _is_empty_dir(directory: Path) -> bool:
     """Whether ``directory`` is a real directory (not a symlink) with nothing in it."""
     return directory.is_dir() and not directory.is_symlink() and next(directory.iterdir(), None) is None
@@ -49,8 +79,8 @@ def _is_empty_dir(directory: Path) -> bool:
 def clear_leftover(directory: Path) -> None:
     """Delete ``directory`` if it is the writer's own leftover or empty; refuse (and name the fix) if not.
 
-    An empty directory is what a crash between creating a work directory and writing its marker leaves
-    (``rmdir`` removes nothing else, so no user file can be lost).
+    An empty directory, or one holding only a new dataset's ``meta/info.json`` with no episodes, is what a
+    crash between creating a work directory and writing its marker leaves; removing it loses nothing.
 
     Only call this while holding the output's lock: then no live writer uses ``directory``.
 
@@ -62,13 +92,16 @@ def clear_leftover(directory: Path) -> None:
     if _is_empty_dir(directory):  # a crash between its mkdir and its marker; removing it loses nothing
         directory.rmdir()
         return
+    if _is_fresh_dataset(directory):
+        shutil.rmtree(directory)
+        return
     if not is_owned(directory):
         raise FileExistsError(
             f"{directory} exists but has no {OWNER_MARKER} marker, so lerobot-play did not create it and "
             f"leaves it alone; if it is not yours to keep, remove it (rm -r '{directory}') and run again. "
             "Nothing was changed."
         )
-    shutil.rmtree(directory)
+    remove_owned(directory)
 
 
 def acquire_lock(path: Path) -> int:

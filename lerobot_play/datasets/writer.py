@@ -45,7 +45,6 @@ import contextlib
 import json
 import logging
 import math
-import shutil
 import signal
 import threading
 from collections.abc import Iterator
@@ -479,8 +478,9 @@ class PlayDatasetWriter:
                 self.discard_episode()
                 self._dataset.finalize()
             self._dataset = None
-            shutil.rmtree(self._live, ignore_errors=True)
-            shutil.rmtree(self._next, ignore_errors=True)  # an interrupted publish
+            for work in (self._live, self._next):  # .next: an interrupted publish
+                with contextlib.suppress(OSError):  # marker removed last: a kill here leaves it marked
+                    clear_leftover(work)
         self._release_lock()
 
     def __enter__(self) -> PlayDatasetWriter:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -11,8 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lerobot_play.datasets import atomic_dir, owned_paths
 from lerobot_play.datasets.atomic_dir import fallback_dir, recover_interrupted_swap, swap_into_place
-from lerobot_play.datasets.owned_paths import OWNER_MARKER
+from lerobot_play.datasets.owned_paths import OWNER_MARKER, clear_leftover, is_owned
 from lerobot_play.datasets.writer import PlayDatasetWriter
 
 
@@ -124,3 +126,67 @@ def test_an_interrupted_camera_runs_leftovers_are_cleaned_by_the_next_open(tmp_p
     assert sorted(p.name for p in tmp_path.iterdir()) == [".cams.live", ".cams.lock"]
     _write(root)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cams"]
+
+
+def _killed(*args, **kwargs):
+    raise KeyboardInterrupt("killed here")
+
+
+def _published(path: Path, text: str) -> Path:
+    path.mkdir()
+    (path / "data.bin").write_text(text)
+    return path
+
+
+def test_a_crash_after_the_exchange_leaves_the_previous_version_marked(tmp_path, monkeypatch):
+    target, new = _published(tmp_path / "ds", "v1"), _published(tmp_path / ".ds.next", "v2")
+    (new / OWNER_MARKER).write_text("")
+    monkeypatch.setattr(atomic_dir, "remove_owned", _killed)
+    with pytest.raises(KeyboardInterrupt):
+        swap_into_place(new, target)
+    assert (target / "data.bin").read_text() == "v2" and not (target / OWNER_MARKER).exists()
+    assert is_owned(new) and (new / "data.bin").read_text() == "v1"
+    monkeypatch.undo()
+    clear_leftover(new)  # what the next writer does: the leftover is the writer's own
+    assert not new.exists()
+
+
+def test_a_crash_before_the_exchange_leaves_the_published_version_whole(tmp_path, monkeypatch):
+    target, new = _published(tmp_path / "ds", "v1"), _published(tmp_path / ".ds.next", "v2")
+    (new / OWNER_MARKER).write_text("")
+    monkeypatch.setattr(atomic_dir, "exchange_dirs", _killed)
+    with pytest.raises(KeyboardInterrupt):
+        swap_into_place(new, target)
+    recover_interrupted_swap(target)  # the marker put in the published version is taken out again
+    assert sorted(p.name for p in target.iterdir()) == ["data.bin"]
+    assert (target / "data.bin").read_text() == "v1"
+
+
+def test_removing_a_work_dir_keeps_its_marker_until_the_rest_is_gone(tmp_path, monkeypatch):
+    work = _published(tmp_path / ".ds.live", "v1")
+    (work / "meta").mkdir()
+    (work / "meta" / "info.json").write_text("{}")
+    (work / OWNER_MARKER).write_text("")
+    monkeypatch.setattr(owned_paths.shutil, "rmtree", _killed)
+    with pytest.raises(KeyboardInterrupt):
+        owned_paths.remove_owned(work)
+    assert is_owned(work)  # a kill part-way leaves a directory the next writer may still delete
+
+
+def _fresh_dataset(path: Path, episodes: int) -> Path:
+    (path / "meta").mkdir(parents=True)
+    (path / "meta" / "info.json").write_text(json.dumps({"total_episodes": episodes}))
+    return path
+
+
+def test_an_unmarked_new_dataset_with_no_episodes_is_cleared(tmp_path):
+    live = _fresh_dataset(tmp_path / ".ds.live", 0)  # a crash between LeRobot's create and the marker
+    clear_leftover(live)
+    assert not live.exists()
+
+
+def test_an_unmarked_dataset_with_episodes_is_reported_not_deleted(tmp_path):
+    live = _fresh_dataset(tmp_path / ".ds.live", 3)
+    with pytest.raises(FileExistsError, match=rf"rm -r '{live}'"):
+        clear_leftover(live)
+    assert (live / "meta" / "info.json").is_file()
