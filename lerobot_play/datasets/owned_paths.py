@@ -2,8 +2,11 @@
 
 Beside ``DIR`` the writer creates ``.DIR.live/``, ``.DIR.next/``, ``.DIR.lerobot-play-old/`` (the non-atomic
 swap fallback) and the lock file ``.DIR.lock``. A directory counts as the writer's own only when it holds
-the marker file :data:`OWNER_MARKER`; the writer deletes nothing else. A leftover without the marker is
-reported with the command that removes it, never removed.
+the marker file :data:`OWNER_MARKER`; the writer deletes nothing else, except the two things a crash
+before the marker can leave, which hold no data: an empty directory, and a new LeRobot dataset with no
+episodes. Any other leftover without the marker is reported with the command that removes it, never removed.
+A marked directory loses its marker last (:func:`remove_owned`), and the published version is marked before
+it is moved aside, so a kill at any point leaves only directories that the next writer may delete.
 
 The lock file is opened without following a symlink and without truncating (``O_NOFOLLOW``, no
 ``O_TRUNC``), so a symlink planted at ``.DIR.lock`` is refused and its target is left untouched. A clean
