@@ -1,4 +1,4 @@
-"""The LMP checkpoint committed under results/goal_recipe/ loads from a clean clone and acts in the Playroom."""
+"""The LMP checkpoints committed under results/goal_recipe/ load from a clean clone and act in the Playroom."""
 
 import json
 from pathlib import Path
@@ -13,11 +13,13 @@ from lerobot_play.envs.playroom.env import PlayroomEnv
 from lerobot_play.envs.playroom.suite import load_suite
 from lerobot_play.rollout.actors import PolicyActor
 
-CHECKPOINT = Path(__file__).resolve().parents[2] / "results" / "goal_recipe" / "lmp_cpu" / "pretrained_model"
+RESULTS = Path(__file__).resolve().parents[2] / "results" / "goal_recipe"
+CHECKPOINT = RESULTS / "lmp_cpu" / "pretrained_model"
 
 
-def test_committed_lmp_checkpoint_acts_from_a_suite_start():
-    actor = PolicyActor(CHECKPOINT, types=("lmp",))
+@pytest.mark.parametrize("name", ["lmp_cpu", "lmp_cpu_6h"])
+def test_committed_lmp_checkpoint_acts_from_a_suite_start(name):
+    actor = PolicyActor(RESULTS / name / "pretrained_model", types=("lmp",))
     config = actor.policy.config
     assert (config.state_encoding, config.decoder_type, config.action_head) == (
         "continuous",
