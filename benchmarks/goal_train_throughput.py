@@ -11,6 +11,12 @@ Records real scripted play (``lerobot-play record``, default 10 min, seed 0: the
 - **in-memory**: the same model and ``update_policy`` on windows cut beforehand by the same gather (same
   start redraw, lengths and goal cuts) and held as (B, T, D) tensors;
 - **DataLoader alone**: as many batches pulled from the same loader with no update;
+- **the loader's bound**: what the main process itself pays per batch besides the update, however fast the
+  workers are: taking a batch that is ready (``next()`` after a busy wait of twice the DataLoader-alone time,
+  so the worker has finished it: with workers, unpickling the batch, one file-descriptor handoff per tensor
+  through Python's ``resource_sharer``; with ``num_workers=0``, the whole assembly), the preprocessor, and the
+  policy's RAM window gather. ``goal_loader_bound = in-memory / (in-memory + these)`` is the highest
+  ``goal_loader_efficiency`` the stock data path allows for this update on this box;
 - **roofline**: ``torch.mm`` of the decoder's hidden layer, (B x mean T, 256) @ (256, 256), at the dtype
   the update runs in, on ``torch.get_num_threads()`` threads (``--threads``), once per round (median).
 
@@ -21,7 +27,7 @@ oneDNN's fused LSTM. Then one update is timed in float32 and in bf16 autocast fo
 fallback (:mod:`~lerobot_play.policies.common.precision`), and the mm in bf16, to show which dtype the
 config's ``mixed_precision=bf16`` runs in on this CPU and whether bf16 would be faster.
 
-Prints samples/s per path, ``goal_loader_efficiency=<real / in-memory>`` and
+Prints samples/s per path, ``goal_loader_bound`` (above), ``goal_loader_efficiency=<real / in-memory>`` and
 ``goal_train_flop_utilization=<counted FLOP/s of the real path / roofline>`` per policy.
 
 Usage: ``PYTHONPATH=. .venv/bin/python benchmarks/goal_train_throughput.py [--minutes=10] [--steps=30]
@@ -98,6 +104,33 @@ def windows_in_ram(policy, batch: dict) -> dict:
         raise RuntimeError(f"{policy.name} was built without dataset_meta: no training windows in RAM")
     win, _ = policy.window_source.gather(batch[INDEX_KEY])
     return {**win.values, PAD_MASK_KEY: win.is_pad}
+
+
+def busy_wait(seconds: float) -> None:
+    """Keep this core busy for ``seconds`` (as an update would), so a loader worker fills its queue."""
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        pass
+
+
+def main_process_costs(policy, pre, batches, loader_s: float, n: int = 20) -> tuple[float, float, float]:
+    """Median seconds the main process spends per batch outside the update: (taking a ready batch from the
+    loader, the preprocessor, the policy's window gather). ``batches`` is the epoch-after-epoch iterator,
+    ``loader_s`` the DataLoader-alone time per batch."""
+    take, prep, gather = [], [], []
+    for _ in range(n):
+        busy_wait(max(2 * loader_s, 0.005))
+        t0 = time.perf_counter()
+        batch = next(batches)
+        t1 = time.perf_counter()
+        batch = pre(batch)
+        t2 = time.perf_counter()
+        windows_in_ram(policy, batch)
+        t3 = time.perf_counter()
+        take.append(t1 - t0)
+        prep.append(t2 - t1)
+        gather.append(t3 - t2)
+    return statistics.median(take), statistics.median(prep), statistics.median(gather)
 
 
 def counted_flops(policy: nn.Module, batch: dict) -> tuple[int, int]:
@@ -208,7 +241,9 @@ def bench(name: str, root: Path, args) -> None:
 
     per_round = max(1, args.steps // args.rounds)
     batches = (batch for _ in itertools.count() for batch in loader)  # epoch after epoch
-    held = [windows_in_ram(plain, next(batches)) for _ in range(per_round * args.rounds + WARMUP_STEPS)]
+    first = next(batches)
+    rest = (next(batches) for _ in range(per_round * args.rounds + WARMUP_STEPS - 1))
+    held = [windows_in_ram(plain, b) for b in (first, *rest)]
     timed = held[WARMUP_STEPS:]
     mean_t = statistics.fmean(b["action_is_pad"].shape[1] for b in timed)
     mm_shape = (round(cfg.batch_size * mean_t), pc.decoder_hidden_size, pc.decoder_hidden_size)
@@ -238,18 +273,27 @@ def bench(name: str, root: Path, args) -> None:
         loader_s += time.perf_counter() - t0
         roofs.append(mm_flops_per_s(*mm_shape, run_dtype))
     roof = statistics.median(roofs)
+    steps = per_round * args.rounds
+    take_s, prep_s, gather_s = main_process_costs(plain, pre, batches, loader_s / steps)
     shares = time_shares(lambda b: step(memory_policy, b, memory_optimizer), timed[:5])
 
     flops, counter = (
         statistics.fmean(c) for c in zip(*(counted_flops(plain, b) for b in timed), strict=True)
     )
     pad = 1.0 - statistics.fmean(float((~b["action_is_pad"]).float().mean()) for b in timed)
-    steps = per_round * args.rounds
     real_sps, memory_sps = steps * cfg.batch_size / real_s, steps * cfg.batch_size / memory_s
     for label, sps, seconds in (("real (lerobot-train data path)", real_sps, real_s),
                                 ("in-memory windows", memory_sps, memory_s)):  # fmt: skip
         print(f"{label + ':':32s}{sps:8.1f} samples/s, {seconds / steps * 1e3:6.2f} ms/update")
     print(f"{'of which the DataLoader alone:':32s}{loader_s / steps * 1e3:24.2f} ms/batch")
+    memory_step = memory_s / steps
+    outside = take_s + prep_s + gather_s
+    tensors = sum(isinstance(v, torch.Tensor) for v in first.values())
+    print(
+        f"main process per batch besides the update: taking a ready batch {take_s * 1e3:.2f} ms "
+        f"({cfg.num_workers} workers, {tensors} tensors per batch), preprocessor {prep_s * 1e3:.2f} ms, "
+        f"window gather {gather_s * 1e3:.2f} ms: goal_loader_bound={memory_step / (memory_step + outside):.3f}"
+    )
     print(
         f"counted FLOPs per update (analytic, forward + backward): {flops / 1e6:.1f} M "
         f"(FlopCounterMode: {counter / 1e6:.1f} M, no oneDNN LSTM); mean window T {mean_t:.1f}, "
